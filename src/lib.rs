@@ -1,0 +1,3 @@
+//! GearDyn: dynamic model of a spur gear transmission (MODEL.md).
+pub mod model;
+pub mod diagnostics;

@@ -1,0 +1,13 @@
+//! The physics of MODEL §1–7. Knows nothing of FMI.
+pub mod geometry;
+pub mod mesh_stiffness;
+pub mod parameters;
+pub mod table;
+
+pub use geometry::Geometry;
+pub use mesh_stiffness::MeshStiffness;
+pub use parameters::{ContactModel, GearParameters, ParameterError, Parameters};
+pub mod profile_deviation;
+pub mod tooth_fault;
+pub use profile_deviation::ProfileDeviations;
+pub use tooth_fault::ToothFault;

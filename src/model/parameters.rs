@@ -1,0 +1,251 @@
+//! The parameter set of MODEL §1–7 and §8, with set A as default and set B as a preset.
+//! Every value is checked up front; an error names the parameter, its value and the allowed range.
+
+use std::fmt;
+
+/// Contact law of a tooth pair (MODEL §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactModel {
+    /// Drive-flank contact, clearance 2b, back-flank contact (the paper).
+    Unilateral,
+    /// `k c` for any sign of c, no backlash (the paper group's published simplification).
+    Linear,
+}
+
+/// Parameters of one gear (pinion or gear).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GearParameters {
+    pub teeth: u32,
+    /// m, bore of the gear body for the Sainsot fillet foundation.
+    pub bore_radius: f64,
+    /// kg
+    pub mass: f64,
+    /// kg m^2, about the rotation axis.
+    pub polar_inertia: f64,
+    /// kg m^2, about a diameter (tilt).
+    pub transverse_inertia: f64,
+    /// N/m, the same on x, y and z.
+    pub bearing_stiffness: f64,
+    /// N m/rad, on both tilts.
+    pub tilt_stiffness: f64,
+    /// N m/rad: pinion: motor to pinion; gear: gear to brake.
+    pub shaft_stiffness: f64,
+    /// DIN 3962 grade 1..12.
+    pub grade: u32,
+    /// Nominal number of sine cycles of the profile form deviation over the active flank.
+    pub profile_cycles: f64,
+}
+
+/// Everything that defines one simulation (MODEL §1–7). Angles in rad, lengths in m.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters {
+    pub pinion: GearParameters,
+    pub gear: GearParameters,
+    pub module: f64,
+    pub face_width: f64,
+    pub pressure_angle: f64,
+    pub addendum_coefficient: f64,
+    pub dedendum_coefficient: f64,
+    pub fillet_radius_coefficient: f64,
+    pub youngs_modulus: f64,
+    pub poisson_ratio: f64,
+    pub brake_inertia: f64,
+    pub damping_ratio: f64,
+    pub half_backlash: f64,
+    pub contact_model: ContactModel,
+    pub profile_scatter: f64,
+    pub roughness_points: u32,
+    pub profile_errors: bool,
+    pub fault_diameter: f64,
+    pub fault_tooth: u32,
+    pub fault_center_offset: f64,
+    pub fault_depth_ratio: f64,
+    pub seed: u64,
+    pub solver_step: f64,
+}
+
+/// Default internal step (MODEL §7): converged to well under 0.5 % (tests/integration.rs).
+pub const DEFAULT_SOLVER_STEP: f64 = 1.0e-5;
+
+/// Solid disc of the tip radius with the given polar inertia (MODEL §6 [choice]).
+pub fn disc_mass(polar_inertia: f64, tip_radius: f64) -> f64 {
+    2.0 * polar_inertia / (tip_radius * tip_radius)
+}
+
+impl Parameters {
+    /// Set A of the paper (Table 1, DIN 10): the default.
+    pub fn set_a() -> Self {
+        let module = 2.5e-3;
+        let tip = |z: u32| module * z as f64 / 2.0 + module;
+        let gear = |teeth, polar, transverse, shaft, cycles| GearParameters {
+            teeth,
+            bore_radius: 10e-3,
+            mass: disc_mass(polar, tip(teeth)),
+            polar_inertia: polar,
+            transverse_inertia: transverse,
+            bearing_stiffness: 1.9e8,
+            tilt_stiffness: 1.0e8,
+            shaft_stiffness: shaft,
+            grade: 10,
+            profile_cycles: cycles,
+        };
+        Parameters {
+            pinion: gear(17, 6.0e-5, 6.4e-5, 7.9e3, 2.5),
+            gear: gear(49, 2.6e-3, 1.4e-3, 1.9e3, 3.5),
+            module,
+            face_width: 15e-3,
+            pressure_angle: 20f64.to_radians(),
+            addendum_coefficient: 1.0,
+            dedendum_coefficient: 1.25,
+            fillet_radius_coefficient: 0.38,
+            youngs_modulus: 210e9,
+            poisson_ratio: 0.3,
+            brake_inertia: 4.5e-3,
+            damping_ratio: 0.05,
+            half_backlash: 50e-6,
+            contact_model: ContactModel::Unilateral,
+            profile_scatter: 0.10,
+            roughness_points: 50,
+            profile_errors: true,
+            fault_diameter: 0.0,
+            fault_tooth: 0,
+            fault_center_offset: 0.0,
+            fault_depth_ratio: 0.5,
+            seed: 0,
+            solver_step: DEFAULT_SOLVER_STEP,
+        }
+    }
+
+    /// Set B of the paper (Table 1, DIN 7): 17/38, m = 3 mm, masses 0.271 and 1.500 kg (MODEL §8).
+    pub fn set_b() -> Self {
+        let mut p = Self::set_a();
+        p.module = 3e-3;
+        p.gear.teeth = 38;
+        p.pinion.polar_inertia = 1.1e-4;
+        p.pinion.transverse_inertia = 9.8e-5;
+        p.gear.polar_inertia = 2.7e-3;
+        p.gear.transverse_inertia = 1.6e-3;
+        p.pinion.mass = 0.271;
+        p.gear.mass = 1.500;
+        p.pinion.grade = 7;
+        p.gear.grade = 7;
+        p
+    }
+
+    /// Both gears at one DIN grade.
+    pub fn with_grade(mut self, grade: u32) -> Self {
+        self.pinion.grade = grade;
+        self.gear.grade = grade;
+        self
+    }
+
+    pub fn with_fault(mut self, diameter: f64) -> Self {
+        self.fault_diameter = diameter;
+        self
+    }
+
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+}
+
+impl Default for Parameters {
+    fn default() -> Self {
+        Self::set_a()
+    }
+}
+
+/// A parameter outside its allowed range, or a combination that makes no gear pair.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterError {
+    /// Interface name of the parameter (MODEL §8), e.g. `pinion.teeth`.
+    pub name: String,
+    pub value: f64,
+    /// Human-readable allowed range, e.g. `[1, 12]` or `>= 18 (no interference)`.
+    pub allowed: String,
+    /// Why, where the range alone does not say it.
+    pub reason: String,
+}
+
+impl fmt::Display for ParameterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {} is out of range: allowed {}", self.name, self.value, self.allowed)?;
+        if !self.reason.is_empty() {
+            write!(f, " ({})", self.reason)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ParameterError {}
+
+impl ParameterError {
+    pub fn new(name: &str, value: f64, allowed: impl Into<String>, reason: impl Into<String>) -> Self {
+        ParameterError { name: name.into(), value, allowed: allowed.into(), reason: reason.into() }
+    }
+}
+
+/// Closed interval check; `lo_open`/`hi_open` make that end exclusive.
+fn check(name: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> Result<(), ParameterError> {
+    let lo_ok = if lo_open { v > lo } else { v >= lo };
+    let hi_ok = if hi_open { v < hi } else { v <= hi };
+    if v.is_finite() && lo_ok && hi_ok {
+        Ok(())
+    } else {
+        let range = format!(
+            "{}{}, {}{}",
+            if lo_open { "(" } else { "[" },
+            lo,
+            hi,
+            if hi_open { ")" } else { "]" }
+        );
+        Err(ParameterError::new(name, v, range, ""))
+    }
+}
+
+/// Allowed ranges of the scalar parameters. Geometry-dependent limits (interference, contact ratio,
+/// bore, fault size) are checked where the geometry is known: `Geometry::new` and `ToothFault::new`.
+pub fn check_ranges(p: &Parameters) -> Result<(), ParameterError> {
+    for (prefix, g) in [("pinion", &p.pinion), ("gear", &p.gear)] {
+        let n = |s: &str| format!("{prefix}.{s}");
+        check(&n("teeth"), g.teeth as f64, 5.0, 1000.0, false, false)?;
+        check(&n("bore_radius"), g.bore_radius, 0.0, 10.0, true, false)?;
+        check(&n("mass"), g.mass, 0.0, 1e5, true, false)?;
+        check(&n("polar_inertia"), g.polar_inertia, 0.0, 1e4, true, false)?;
+        check(&n("transverse_inertia"), g.transverse_inertia, 0.0, 1e4, true, false)?;
+        check(&n("bearing_stiffness"), g.bearing_stiffness, 0.0, 1e12, true, false)?;
+        check(&n("tilt_stiffness"), g.tilt_stiffness, 0.0, 1e12, true, false)?;
+        check(&n("shaft_stiffness"), g.shaft_stiffness, 0.0, 1e12, true, false)?;
+        check(&n("grade"), g.grade as f64, 1.0, 12.0, false, false)?;
+        check(&n("profile_cycles"), g.profile_cycles, 0.0, 50.0, false, false)?;
+    }
+    check("module", p.module, 0.0, 0.1, true, false)?;
+    check("face_width", p.face_width, 0.0, 1.0, true, false)?;
+    check("pressure_angle", p.pressure_angle, 10f64.to_radians(), 35f64.to_radians(), false, false)?;
+    check("addendum_coefficient", p.addendum_coefficient, 0.5, 1.5, false, false)?;
+    check("dedendum_coefficient", p.dedendum_coefficient, 0.8, 2.0, false, false)?;
+    if p.dedendum_coefficient <= p.addendum_coefficient {
+        return Err(ParameterError::new(
+            "dedendum_coefficient",
+            p.dedendum_coefficient,
+            format!("> addendum_coefficient = {}", p.addendum_coefficient),
+            "the mating tip needs a root clearance",
+        ));
+    }
+    check("fillet_radius_coefficient", p.fillet_radius_coefficient, 0.0, 0.5, false, false)?;
+    check("youngs_modulus", p.youngs_modulus, 1e9, 1e12, false, false)?;
+    check("poisson_ratio", p.poisson_ratio, 0.0, 0.5, false, true)?;
+    check("brake.inertia", p.brake_inertia, 0.0, 1e4, true, false)?;
+    check("damping_ratio", p.damping_ratio, 0.0, 1.0, true, true)?;
+    check("mesh.half_backlash", p.half_backlash, 0.0, 1e-3, false, false)?;
+    // Uniform within nominal x (1 +/- sqrt(3) cv) stays positive only for cv < 1/sqrt(3).
+    check("profile_scatter", p.profile_scatter, 0.0, 0.5, false, false)?;
+    check("roughness_points", p.roughness_points as f64, 2.0, 10000.0, false, false)?;
+    // 1 would sink the circle until it only touches the flank: no cut.
+    check("fault.depth_ratio", p.fault_depth_ratio, 0.0, 1.0, true, true)?;
+    check("fault.diameter", p.fault_diameter, 0.0, 0.1, false, false)?;
+    check("fault.tooth", p.fault_tooth as f64, 0.0, p.gear.teeth as f64 - 1.0, false, false)?;
+    check("solver.step", p.solver_step, 0.0, 1e-3, true, false)?;
+    Ok(())
+}

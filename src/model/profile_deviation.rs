@@ -1,0 +1,141 @@
+//! Per-tooth profile deviations by precision grade (MODEL §3, paper eq. 1–3).
+//!
+//! Draw order (fixed; a seed names one gear pair on every machine and release): ChaCha8 seeded with
+//! `seed_from_u64(seed)`; pinion teeth 0..z_p-1, then gear teeth 0..z_g-1; per tooth f_Ha, f_f, n,
+//! phi, then the `roughness_points` roughness values. Each u64 maps to [0, 1) as (x >> 11) * 2^-53.
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+
+use super::parameters::{GearParameters, Parameters};
+use super::table::UniformTable;
+
+/// DIN 3962 nominal values by grade 1..12 (paper Table 2), um.
+const F_HA: [f64; 12] = [1.0, 1.5, 2.0, 3.0, 4.5, 6.0, 9.0, 12.0, 18.0, 28.0, 45.0, 71.0];
+const F_F: [f64; 12] = [1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 11.0, 16.0, 22.0, 36.0, 56.0, 90.0];
+const ERR: [f64; 12] = [0.02, 0.04, 0.06, 0.08, 0.1, 0.2, 0.3, 0.4, 0.6, 1.0, 1.5, 2.3];
+
+/// Nominal profile deviations of a DIN grade, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GradeTolerances {
+    pub f_ha: f64,
+    pub f_f: f64,
+    pub err: f64,
+}
+
+impl GradeTolerances {
+    /// `grade` in 1..=12 (checked by `check_ranges`).
+    pub fn din3962(grade: u32) -> Self {
+        let i = (grade.clamp(1, 12) - 1) as usize;
+        GradeTolerances { f_ha: F_HA[i] * 1e-6, f_f: F_F[i] * 1e-6, err: ERR[i] * 1e-6 }
+    }
+}
+
+/// The drawn deviation of one tooth, `e(u) = f_Ha u + f_f/2 sin(2 pi n u + phi) + Err r(u)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ToothProfile {
+    pub f_ha: f64,
+    pub f_f: f64,
+    pub cycles: f64,
+    pub phase: f64,
+    pub err: f64,
+    /// Unit-standard-deviation roughness at equally spaced u from 0 to 1.
+    pub roughness: Vec<f64>,
+}
+
+impl ToothProfile {
+    /// Deviation at normalised roll distance u in [0, 1], m (exact, not tabulated).
+    pub fn deviation(&self, u: f64) -> f64 {
+        let n = self.roughness.len();
+        let x = u.clamp(0.0, 1.0) * (n - 1) as f64;
+        let i = (x as usize).min(n - 2);
+        let f = x - i as f64;
+        let r = self.roughness[i] + (self.roughness[i + 1] - self.roughness[i]) * f;
+        self.f_ha * u + 0.5 * self.f_f * (2.0 * PI * self.cycles * u + self.phase).sin() + self.err * r
+    }
+}
+
+/// The seeded stream of uniform numbers in [0, 1), independent of any library distribution.
+pub struct UniformStream(ChaCha8Rng);
+
+impl UniformStream {
+    pub fn new(seed: u64) -> Self {
+        UniformStream(ChaCha8Rng::seed_from_u64(seed))
+    }
+    pub fn next(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    /// Uniform with mean `nominal` and coefficient of variation `cv`.
+    fn around(&mut self, nominal: f64, cv: f64) -> f64 {
+        nominal * (1.0 + 3f64.sqrt() * cv * (2.0 * self.next() - 1.0))
+    }
+}
+
+/// Profiles of every tooth of both gears, and their tables over u for the step loop.
+pub struct ProfileDeviations {
+    pub pinion: Vec<ToothProfile>,
+    pub gear: Vec<ToothProfile>,
+    pub pinion_nominal: GradeTolerances,
+    pub gear_nominal: GradeTolerances,
+    pinion_tables: Vec<UniformTable>,
+    gear_tables: Vec<UniformTable>,
+    enabled: bool,
+}
+
+/// Table resolution per roughness interval: roughness kinks fall on nodes, so only the sine term
+/// is interpolated (error below 1 nm for n <= 4 at 1024 intervals).
+fn table_points(roughness_points: usize) -> usize {
+    let intervals = roughness_points - 1;
+    intervals * 1024usize.div_ceil(intervals) + 1
+}
+
+impl ProfileDeviations {
+    pub fn new(p: &Parameters) -> Self {
+        let mut rng = UniformStream::new(p.seed);
+        let pn = GradeTolerances::din3962(p.pinion.grade);
+        let gn = GradeTolerances::din3962(p.gear.grade);
+        let mut draw = |g: &GearParameters, nom: GradeTolerances| -> Vec<ToothProfile> {
+            (0..g.teeth)
+                .map(|_| {
+                    let f_ha = rng.around(nom.f_ha, p.profile_scatter);
+                    let f_f = rng.around(nom.f_f, p.profile_scatter);
+                    let cycles = rng.around(g.profile_cycles, p.profile_scatter);
+                    let phase = -PI + 2.0 * PI * rng.next();
+                    let roughness =
+                        (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.next() - 1.0)).collect();
+                    ToothProfile { f_ha, f_f, cycles, phase, err: nom.err, roughness }
+                })
+                .collect()
+        };
+        let pinion = draw(&p.pinion, pn);
+        let gear = draw(&p.gear, gn);
+        let n = table_points(p.roughness_points as usize);
+        let tab = |teeth: &[ToothProfile]| -> Vec<UniformTable> {
+            teeth.iter().map(|t| UniformTable::from_fn(0.0, 1.0, n, |u| t.deviation(u))).collect()
+        };
+        ProfileDeviations {
+            pinion_tables: tab(&pinion),
+            gear_tables: tab(&gear),
+            pinion,
+            gear,
+            pinion_nominal: pn,
+            gear_nominal: gn,
+            enabled: p.profile_errors,
+        }
+    }
+
+    /// Geometric error of pinion tooth j and gear tooth k at their own normalised roll distances
+    /// (paper eq. 3). Exactly zero with `profile_errors` off.
+    #[inline]
+    pub fn pair_error(&self, j: usize, u_pinion: f64, k: usize, u_gear: f64) -> f64 {
+        if !self.enabled {
+            return 0.0;
+        }
+        self.pinion_tables[j].eval(u_pinion) + self.gear_tables[k].eval(u_gear)
+    }
+
+    pub fn enabled(&self) -> bool {
+        self.enabled
+    }
+}

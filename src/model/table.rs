@@ -1,0 +1,88 @@
+//! A function tabulated once on a uniform grid and interpolated linearly: the physics tables of
+//! MODEL §2–4 are built at initialisation so the step loop does only lookups.
+
+#[derive(Clone, Debug)]
+pub struct UniformTable {
+    x0: f64,
+    inv_dx: f64,
+    values: Vec<f64>,
+}
+
+impl UniformTable {
+    /// `n >= 2` samples of `f` from `x0` to `x1` inclusive.
+    pub fn from_fn(x0: f64, x1: f64, n: usize, mut f: impl FnMut(f64) -> f64) -> Self {
+        assert!(n >= 2 && x1 > x0);
+        let dx = (x1 - x0) / (n - 1) as f64;
+        let values = (0..n).map(|i| f(x0 + dx * i as f64)).collect();
+        UniformTable { x0, inv_dx: 1.0 / dx, values }
+    }
+
+    pub fn from_values(x0: f64, x1: f64, values: Vec<f64>) -> Self {
+        assert!(values.len() >= 2 && x1 > x0);
+        UniformTable { x0, inv_dx: (values.len() - 1) as f64 / (x1 - x0), values }
+    }
+
+    /// Linear interpolation, clamped to the end values outside the range.
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        let t = (x - self.x0) * self.inv_dx;
+        let last = self.values.len() - 1;
+        if t <= 0.0 {
+            return self.values[0];
+        }
+        let i = t as usize;
+        if i >= last {
+            return self.values[last];
+        }
+        let f = t - i as f64;
+        let (a, b) = (self.values[i], self.values[i + 1]);
+        a + (b - a) * f
+    }
+
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    pub fn x(&self, i: usize) -> f64 {
+        self.x0 + i as f64 / self.inv_dx
+    }
+}
+
+/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n), for the stiffness integrals.
+pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    use std::f64::consts::PI;
+    (0..n)
+        .map(|i| {
+            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut dp = 0.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-16 {
+                    break;
+                }
+            }
+            (x, 2.0 / ((1.0 - x * x) * dp * dp))
+        })
+        .collect()
+}
+
+/// Integral of f over [a, b] by composite Gauss–Legendre (`panels` panels of the given rule).
+pub fn integrate(rule: &[(f64, f64)], panels: usize, a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    let h = (b - a) / panels as f64;
+    let mut sum = 0.0;
+    for p in 0..panels {
+        let mid = a + h * (p as f64 + 0.5);
+        for &(x, w) in rule {
+            sum += w * f(mid + 0.5 * h * x);
+        }
+    }
+    0.5 * h * sum
+}
