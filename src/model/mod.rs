@@ -11,3 +11,8 @@ pub mod profile_deviation;
 pub mod tooth_fault;
 pub use profile_deviation::ProfileDeviations;
 pub use tooth_fault::ToothFault;
+pub mod modal_step;
+pub mod system;
+pub mod mesh_force;
+pub mod simulation;
+pub use simulation::{Inputs, Outputs, SimError, Simulation, State};

@@ -64,8 +64,9 @@ pub struct Parameters {
     pub solver_step: f64,
 }
 
-/// Default internal step (MODEL §7): converged to well under 0.5 % (tests/integration.rs).
-pub const DEFAULT_SOLVER_STEP: f64 = 1.0e-5;
+/// Default internal step (MODEL §7). Halving it changes the healthy set A SA RMS and kurtosis by
+/// less than 0.5 % (tests/integration.rs); see the README on the faulty cases.
+pub const DEFAULT_SOLVER_STEP: f64 = 2.5e-6;
 
 /// Solid disc of the tip radius with the given polar inertia (MODEL §6 [choice]).
 pub fn disc_mass(polar_inertia: f64, tip_radius: f64) -> f64 {

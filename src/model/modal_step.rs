@@ -1,0 +1,172 @@
+//! Exact step of one damped modal oscillator under a force linear over the step (MODEL §7,
+//! FORMULAS E): `q'' + 2 zeta w q' + w^2 q = f0 + (f1 - f0) tau / h`. The coefficients depend only
+//! on h, so they are computed once per step length.
+
+/// `q(h) = a[0][0] q + a[0][1] v + b0[0] f0 + b1[0] f1`, and the same with row 1 for v(h).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StepCoefficients {
+    pub a: [[f64; 2]; 2],
+    pub b0: [f64; 2],
+    pub b1: [f64; 2],
+}
+
+type M4 = [[f64; 4]; 4];
+
+fn mul(x: &M4, y: &M4) -> M4 {
+    let mut r = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for k in 0..4 {
+            for j in 0..4 {
+                r[i][j] += x[i][k] * y[k][j];
+            }
+        }
+    }
+    r
+}
+
+/// exp(A) by scaling and squaring with a Taylor series. The scaled modal matrix has entries
+/// O(omega h) but for one nilpotent 1, which does not slow the series: so the scaling is chosen
+/// from the norm without it, and for small omega h no squaring is needed.
+fn expm(a: &M4) -> M4 {
+    let norm = a.iter().take(2).map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
+    let s = if norm > 0.25 { (norm / 0.25).log2().ceil() as i32 } else { 0 };
+    let scale = 0.5f64.powi(s);
+    let mut x = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            x[i][j] = a[i][j] * scale;
+        }
+    }
+    let mut result = [[0.0; 4]; 4];
+    let mut term = [[0.0; 4]; 4];
+    for i in 0..4 {
+        result[i][i] = 1.0;
+        term[i][i] = 1.0;
+    }
+    let terms = if s == 0 && norm < 0.05 { 10 } else { 20 };
+    for k in 1..=terms {
+        term = mul(&term, &x);
+        for i in 0..4 {
+            for j in 0..4 {
+                term[i][j] /= k as f64;
+                result[i][j] += term[i][j];
+            }
+        }
+    }
+    for _ in 0..s {
+        result = mul(&result, &result);
+    }
+    result
+}
+
+impl StepCoefficients {
+    /// Exact coefficients for step h: closed form where it is well conditioned, else the
+    /// matrix exponential (short sub-steps, where the closed form would cancel).
+    pub fn new(omega: f64, zeta: f64, h: f64) -> Self {
+        if omega * h >= 0.01 && zeta < 1.0 {
+            Self::closed_form(omega, zeta, h)
+        } else {
+            Self::series(omega, zeta, h)
+        }
+    }
+
+    /// Power series of the exact flow for small omega h: with A the 2x2 oscillator matrix,
+    /// Phi = sum A^k h^k/k!, and the force responses sum A^k h^(k+1)/(k+1)! (constant) and
+    /// sum A^k h^(k+1)/(k+2)! (unit ramp). Twelve terms reach rounding for omega h < 0.01.
+    pub fn series(omega: f64, zeta: f64, h: f64) -> Self {
+        let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
+        let mut p = [[1.0, 0.0], [0.0, 1.0]];
+        let mut phi = [[0.0; 2]; 2];
+        let (mut i1, mut i2) = ([0.0; 2], [0.0; 2]);
+        let mut hk = 1.0; // h^k / k!
+        for k in 0..12 {
+            let (c1, c2) = (hk * h / (k + 1) as f64, hk * h / ((k + 1) * (k + 2)) as f64);
+            for r in 0..2 {
+                phi[r][0] += p[r][0] * hk;
+                phi[r][1] += p[r][1] * hk;
+                i1[r] += p[r][1] * c1;
+                i2[r] += p[r][1] * c2;
+            }
+            p = [
+                [p[0][0] * a[0][0] + p[0][1] * a[1][0], p[0][0] * a[0][1] + p[0][1] * a[1][1]],
+                [p[1][0] * a[0][0] + p[1][1] * a[1][0], p[1][0] * a[0][1] + p[1][1] * a[1][1]],
+            ];
+            hk *= h / (k + 1) as f64;
+        }
+        StepCoefficients { a: phi, b0: [i1[0] - i2[0], i1[1] - i2[1]], b1: i2 }
+    }
+
+    /// Homogeneous solution plus the particular solution `A + B tau` of the ramp force.
+    pub fn closed_form(omega: f64, zeta: f64, h: f64) -> Self {
+        let sigma = zeta * omega;
+        let wd = omega * (1.0 - zeta * zeta).sqrt();
+        let e = (-sigma * h).exp();
+        let (s, c) = (wd * h).sin_cos();
+        let a00 = e * (c + sigma / wd * s);
+        let a01 = e * s / wd;
+        let a10 = -e * omega * omega / wd * s;
+        let a11 = e * (c - sigma / wd * s);
+        let w2 = omega * omega;
+        // A = f0 (1/w^2 + g) - f1 g with g = 2 zeta / (w^3 h); B = (f1 - f0) / (w^2 h).
+        let g = 2.0 * zeta / (w2 * omega * h);
+        let bh = 1.0 / (w2 * h);
+        StepCoefficients {
+            a: [[a00, a01], [a10, a11]],
+            b0: [(1.0 - a00) * (1.0 / w2 + g) - (h - a01) * bh, -a10 * (1.0 / w2 + g) - (1.0 - a11) * bh],
+            b1: [-(1.0 - a00) * g + (h - a01) * bh, a10 * g + (1.0 - a11) * bh],
+        }
+    }
+
+    /// Augmented state, scaled so every entry is O(omega h): (omega q, v, f0 / omega, (f1 - f0) / omega),
+    /// with force f0 + (f1 - f0) tau / h. Its exact flow over h by the matrix exponential.
+    pub fn exponential(omega: f64, zeta: f64, h: f64) -> Self {
+        let x = omega * h;
+        let a: M4 = [
+            [0.0, x, 0.0, 0.0],
+            [-x, -2.0 * zeta * x, x, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 0.0, 0.0],
+        ];
+        let e = expm(&a);
+        let w = omega;
+        StepCoefficients {
+            a: [[e[0][0], e[0][1] / w], [e[1][0] * w, e[1][1]]],
+            b0: [(e[0][2] - e[0][3]) / (w * w), (e[1][2] - e[1][3]) / w],
+            b1: [e[0][3] / (w * w), e[1][3] / w],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_steps_match_the_taylor_expansion() {
+        // For tiny h: q(h) = q + v h + (f0 - w^2 q - 2 z w v) h^2 / 2 + O(h^3).
+        let (w, z, h) = (3e4, 0.05, 1e-9);
+        let c = StepCoefficients::new(w, z, h);
+        let (q, v, f) = (1e-6, 1e-3, 50.0);
+        let got = c.a[0][0] * q + c.a[0][1] * v + (c.b0[0] + c.b1[0]) * f;
+        let want = q + v * h + (f - w * w * q - 2.0 * z * w * v) * h * h / 2.0;
+        assert!((got - want).abs() < 1e-14 * want.abs(), "{got:e} {want:e}");
+    }
+
+    #[test]
+    fn closed_form_matches_exponential() {
+        for (w, z, h) in [(4e4, 0.05, 1e-5), (1.2e4, 0.05, 2.5e-6), (6e4, 0.3, 1e-5), (3e3, 0.05, 1e-4), (650.0, 0.05, 1.6e-5), (650.0, 0.05, 1e-5)] {
+            let x = w * h;
+            let a = if x >= 0.01 { StepCoefficients::closed_form(w, z, h) } else { StepCoefficients::series(w, z, h) };
+            let b = StepCoefficients::exponential(w, z, h);
+            let scale = [[1.0, w], [1.0 / w, 1.0]];
+            for r in 0..2 {
+                for k in 0..2 {
+                    assert!((a.a[r][k] - b.a[r][k]).abs() * scale[r][k] < 1e-12, "a {r}{k} at w h = {x}");
+                }
+                let fs = if r == 0 { w * w } else { w };
+                assert!((a.b0[r] - b.b0[r]).abs() * fs < 1e-11, "b0 {r}: {} vs {}", a.b0[r], b.b0[r]);
+                assert!((a.b1[r] - b.b1[r]).abs() * fs < 1e-11, "b1 {r}: {} vs {}", a.b1[r], b.b1[r]);
+            }
+        }
+    }
+}
