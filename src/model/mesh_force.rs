@@ -5,6 +5,8 @@
 //! During its passage the faulty pair's drive flank pushes along a turned line (contact angle psi,
 //! gear arm R_g): its approach is y2. So a step solves at most two scalar unknowns.
 
+use serde::{Deserialize, Serialize};
+
 use super::parameters::ContactModel;
 use super::tooth_fault::NO_CONTACT;
 
@@ -21,7 +23,7 @@ pub struct Pair {
 }
 
 /// Forces of the pairs at given approaches.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeshEval {
     /// Sum of pair forces along the nominal line (drive positive, back flank negative), N.
     pub nominal_force: f64,
@@ -114,7 +116,7 @@ pub struct Coupling {
     pub k_mean: f64,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
     pub y1: f64,
     pub y2: f64,

@@ -8,6 +8,8 @@
 
 use std::f64::consts::PI;
 
+use serde::{Deserialize, Serialize};
+
 use super::geometry::Geometry;
 use super::mesh_force::{self, ContactLaw, Coupling, Pair, Solution};
 use super::mesh_stiffness::MeshStiffness;
@@ -18,7 +20,7 @@ use super::system::*;
 use super::tooth_fault::{ToothFault, NO_CONTACT};
 
 /// Inputs of MODEL §8, held constant over an interval.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
     /// rad/s
     pub motor_speed: f64,
@@ -83,8 +85,9 @@ impl std::fmt::Display for SimError {
 }
 impl std::error::Error for SimError {}
 
-/// The evolving state: plain numbers, nothing derived from the tables. Cloning it is a snapshot.
-#[derive(Clone, Debug, PartialEq)]
+/// The evolving state: plain numbers, nothing derived from the tables. Cloning it is a snapshot;
+/// serialising it (serde) gives the FMU state by value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub time: f64,
     /// Accumulated motor angle, rad.

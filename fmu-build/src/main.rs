@@ -1,0 +1,162 @@
+//! Builds the release cdylib and packs `target/fmu/GearDyn.fmu`:
+//! modelDescription.xml, binaries/linux64/GearDyn.so and documentation/index.html, with the
+//! set B start values beside it as `target/fmu/GearDyn_setB.json`.
+//! Run: cargo run --release -p fmu-build
+
+use std::collections::HashSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use quick_xml::events::Event;
+use quick_xml::Reader;
+
+/// Parses the XML and checks what an importer relies on. Returns the number of variables.
+fn check_model_description(xml: &str) -> Result<usize, String> {
+    let mut reader = Reader::from_str(xml);
+    let (mut vrs, mut outputs, mut listed) = (HashSet::new(), Vec::new(), HashSet::new());
+    let (mut index, mut in_outputs, mut current_type_key) = (0usize, false, None::<(String, String)>);
+    let mut pending_causality = String::new();
+    loop {
+        match reader.read_event().map_err(|e| format!("XML not well-formed at {}: {e}", reader.buffer_position()))? {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |name: &str| -> Option<String> {
+                    e.attributes().flatten().find(|a| a.key.as_ref() == name.as_bytes()).map(|a| String::from_utf8_lossy(&a.value).into_owned())
+                };
+                match e.name().as_ref() {
+                    b"ScalarVariable" => {
+                        index += 1;
+                        let vr = attr("valueReference").ok_or("ScalarVariable without valueReference")?;
+                        let name = attr("name").unwrap_or_default();
+                        pending_causality = attr("causality").unwrap_or_default();
+                        current_type_key = Some((name, vr));
+                        if pending_causality == "output" {
+                            outputs.push(index);
+                        }
+                    }
+                    b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration" if current_type_key.is_some() => {
+                        let (name, vr) = current_type_key.take().unwrap();
+                        // Enumerations share the Integer value-reference space.
+                        let space = match e.name().as_ref() {
+                            b"Enumeration" | b"Integer" => "Integer".to_string(),
+                            t => String::from_utf8_lossy(t).into_owned(),
+                        };
+                        if !vrs.insert((space.clone(), vr.clone())) {
+                            return Err(format!("value reference {vr} of {space} is used twice (again by {name})"));
+                        }
+                    }
+                    b"Outputs" => in_outputs = true,
+                    b"Unknown" if in_outputs => {
+                        listed.insert(attr("index").ok_or("Unknown without index")?.parse::<usize>().map_err(|e| e.to_string())?);
+                    }
+                    _ => {}
+                }
+            }
+            Event::End(e) if e.name().as_ref() == b"Outputs" => in_outputs = false,
+            _ => {}
+        }
+    }
+    let _ = pending_causality;
+    for i in &outputs {
+        if !listed.contains(i) {
+            return Err(format!("output variable {i} is not listed in ModelStructure/Outputs"));
+        }
+    }
+    if listed.len() != outputs.len() {
+        return Err("ModelStructure/Outputs lists a variable that is not an output".into());
+    }
+    Ok(index)
+}
+
+fn run() -> Result<PathBuf, String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    eprintln!("fmu-build: building the release cdylib");
+    let status = Command::new(&cargo)
+        .args(["build", "--release", "--lib", "-p", "geardyn"])
+        .current_dir(&root)
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err("cargo build of the cdylib failed".into());
+    }
+    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let so = target.join("release").join("libgeardyn.so");
+    let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
+
+    let xml = geardyn::fmu::model_description();
+    let n = check_model_description(&xml)?;
+    let checked_in = root.join("modelDescription").join("modelDescription.xml");
+    if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
+        eprintln!(
+            "fmu-build: warning: {} differs from the variable table; regenerate it with `cargo run -p fmu-build -- --write-model-description`",
+            checked_in.display()
+        );
+    }
+
+    let out_dir = target.join("fmu");
+    std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
+    let fmu_path = out_dir.join("GearDyn.fmu");
+    let file = std::fs::File::create(&fmu_path).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    let docs = geardyn::fmu::documentation();
+    let entries: [(&str, &[u8]); 3] = [
+        ("modelDescription.xml", xml.as_bytes()),
+        ("binaries/linux64/GearDyn.so", &binary),
+        ("documentation/index.html", docs.as_bytes()),
+    ];
+    for (name, data) in entries {
+        zip.start_file(name, opts).map_err(|e| e.to_string())?;
+        zip.write_all(data).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    let set_b = out_dir.join("GearDyn_setB.json");
+    std::fs::write(&set_b, geardyn::fmu::set_b_json()).map_err(|e| e.to_string())?;
+    eprintln!("fmu-build: {n} variables; wrote {} and {}", fmu_path.display(), set_b.display());
+    Ok(fmu_path)
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--write-model-description") {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        let xml = geardyn::fmu::model_description();
+        if let Err(e) = check_model_description(&xml) {
+            eprintln!("fmu-build: {e}");
+            std::process::exit(1);
+        }
+        std::fs::write(root.join("modelDescription/modelDescription.xml"), xml).expect("write modelDescription.xml");
+        eprintln!("fmu-build: wrote modelDescription/modelDescription.xml");
+        return;
+    }
+    match run() {
+        Ok(p) => println!("{}", p.display()),
+        Err(e) => {
+            eprintln!("fmu-build: {e}");
+            std::process::exit(1);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check_model_description;
+
+    #[test]
+    fn the_generated_xml_passes_the_checks() {
+        assert!(check_model_description(&geardyn::fmu::model_description()).unwrap() > 60);
+    }
+
+    #[test]
+    fn duplicate_value_references_and_unlisted_outputs_are_caught() {
+        let xml = geardyn::fmu::model_description();
+        let dup = xml.replacen(r#"valueReference="2""#, r#"valueReference="1""#, 1);
+        assert!(check_model_description(&dup).unwrap_err().contains("used twice"));
+        let first_output = xml.find(r#"<Unknown index="#).unwrap();
+        let end = first_output + xml[first_output..].find("/>").unwrap() + 2;
+        let unlisted = format!("{}{}", &xml[..first_output], &xml[end..]);
+        assert!(check_model_description(&unlisted).unwrap_err().contains("not listed"));
+        assert!(check_model_description("<a><b></a>").is_err());
+    }
+}

@@ -1,0 +1,462 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{6e78add0-a22e-3d7d-d957-1f7d613e0d9c}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000.0"/>
+      <DisplayUnit name="um" factor="1000000.0"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+      <DisplayUnit name="g" factor="0.10197162129779283"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+      <DisplayUnit name="N/um" factor="1e-6"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="GPa" factor="1e-9"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000.0"/>
+      <DisplayUnit name="us" factor="1000000.0"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="ContactModel">
+      <Enumeration>
+        <Item name="unilateral" value="1" description="drive-flank contact, clearance 2b, back-flank contact (the paper)"/>
+        <Item name="linear" value="2" description="k c for any sign, no backlash (the paper group's published code)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="errors: refused values and calls, failed steps"/>
+    <Category name="logStatusWarning" description="warnings"/>
+    <Category name="logStatusDiscard" description="status requests that are not provided"/>
+    <Category name="logAll" description="every call of note: instantiation, initialisation"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="2.0" stepSize="4e-5"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="motor.speed" valueReference="1" description="motor (input shaft) speed, prescribed" causality="input" variability="continuous" initial="exact">
+      <Real unit="rad/s" displayUnit="rpm" min="-10000.0" max="10000.0" start="251.32741228718345"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="brake.torque" valueReference="2" description="brake load torque on the output shaft (positive opposes rotation)" causality="input" variability="continuous" initial="exact">
+      <Real unit="N.m" min="-100000.0" max="100000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="pinion.teeth" valueReference="10" description="number of pinion teeth (driving gear)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="5" max="1000" start="17"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="gear.teeth" valueReference="11" description="number of gear teeth (driven gear)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="5" max="1000" start="49"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="module" valueReference="12" description="normal module" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0001" max="0.1" start="0.0025"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="face_width" valueReference="13" description="face width b" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0001" max="1.0" start="0.015"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="pressure_angle" valueReference="14" description="pressure angle alpha" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0.17453292519943295" max="0.6108652381980153" start="0.3490658503988659"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="addendum_coefficient" valueReference="15" description="addendum h_a* (in modules)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="1.5" start="1.0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="dedendum_coefficient" valueReference="16" description="dedendum h_f* (in modules)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.8" max="2.0" start="1.25"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="fillet_radius_coefficient" valueReference="17" description="basic rack fillet radius rho_f* (in modules)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="0.5" start="0.38"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="youngs_modulus" valueReference="18" description="Young's modulus E of both gears" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" displayUnit="GPa" min="1000000000.0" max="1000000000000.0" start="210000000000.0"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="poisson_ratio" valueReference="19" description="Poisson's ratio nu" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="0.49" start="0.3"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="pinion.bore_radius" valueReference="20" description="pinion bore radius (fillet foundation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0001" max="10.0" start="0.01"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="gear.bore_radius" valueReference="21" description="gear bore radius (fillet foundation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0001" max="10.0" start="0.01"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="pinion.mass" valueReference="30" description="pinion mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="1e-6" max="100000.0" start="0.21274238227146816"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="gear.mass" valueReference="31" description="gear mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="1e-6" max="100000.0" start="1.2795078815840062"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="pinion.polar_inertia" valueReference="32" description="pinion polar moment of inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="1e-12" max="10000.0" start="6e-5"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="gear.polar_inertia" valueReference="33" description="gear polar moment of inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="1e-12" max="10000.0" start="0.0026"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="pinion.transverse_inertia" valueReference="34" description="pinion transverse moment of inertia (tilt)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="1e-12" max="10000.0" start="6.4e-5"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="gear.transverse_inertia" valueReference="35" description="gear transverse moment of inertia (tilt)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="1e-12" max="10000.0" start="0.0014"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="brake.inertia" valueReference="36" description="brake polar moment of inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="1e-12" max="10000.0" start="0.0045"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="pinion.bearing_stiffness" valueReference="37" description="pinion bearing stiffness, each of x, y, z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="1.0" max="1000000000000.0" start="190000000.0"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="gear.bearing_stiffness" valueReference="38" description="gear bearing stiffness, each of x, y, z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="1.0" max="1000000000000.0" start="190000000.0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="pinion.tilt_stiffness" valueReference="39" description="pinion tilt stiffness, both axes" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="1.0" max="1000000000000.0" start="100000000.0"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="gear.tilt_stiffness" valueReference="40" description="gear tilt stiffness, both axes" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="1.0" max="1000000000000.0" start="100000000.0"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="pinion.shaft_stiffness" valueReference="41" description="input shaft torsional stiffness, motor to pinion" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="0.001" max="1000000000000.0" start="7900.0"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="gear.shaft_stiffness" valueReference="42" description="output shaft torsional stiffness, gear to brake" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="0.001" max="1000000000000.0" start="1900.0"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="damping_ratio" valueReference="43" description="modal damping ratio of every mode" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0001" max="0.99" start="0.05"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="mesh.half_backlash" valueReference="60" description="half the clearance between the flanks, b" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" min="0.0" max="0.001" start="5e-5"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="mesh.contact_model" valueReference="61" description="contact law of a tooth pair" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ContactModel" min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="pinion.grade" valueReference="62" description="DIN 3962 precision grade of the pinion" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="12" start="10"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="gear.grade" valueReference="63" description="DIN 3962 precision grade of the gear" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="12" start="10"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="pinion.profile_cycles" valueReference="64" description="nominal sine cycles of the pinion profile form deviation" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="50.0" start="2.5"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="gear.profile_cycles" valueReference="65" description="nominal sine cycles of the gear profile form deviation" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="50.0" start="3.5"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="profile_scatter" valueReference="66" description="coefficient of variation of the per-tooth f_Ha, f_f, n" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="0.5" start="0.1"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="roughness_points" valueReference="67" description="points of the per-tooth roughness along the flank" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="2" max="10000" start="50"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="profile_errors" valueReference="68" description="profile deviations on (false: ideal involutes)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="fault.diameter" valueReference="80" description="diameter d of the cylindrical cut in the driven gear (0: healthy)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="fault.tooth" valueReference="81" description="faulty gear tooth (teeth numbered in the order they enter the mesh)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="999" start="0"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="fault.center_offset" valueReference="82" description="cut centre moved along the flank from the pitch point (arc length, + toward the tip)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="fault.depth_ratio" valueReference="83" description="depth of the cut as a fraction of d (0.5: centre on the flank)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.01" max="0.99" start="0.5"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="seed" valueReference="84" description="seed of the gear pair's profile deviations (ChaCha8)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2147483647" start="0"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="solver.step" valueReference="85" description="internal fixed step of the integrator" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="us" min="1e-9" max="0.001" start="2.5e-6"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="contact_ratio" valueReference="100" description="contact ratio eps = L / p_b" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="mesh.mean_stiffness" valueReference="101" description="mean mesh stiffness over a base pitch" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="mesh.frequency" valueReference="102" description="mesh frequency at the start motor speed" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="pinion.f_Ha" valueReference="103" description="nominal profile slope deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="pinion.f_f" valueReference="104" description="nominal profile form deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="pinion.Err" valueReference="105" description="nominal irregularity (standard deviation) of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="gear.f_Ha" valueReference="106" description="nominal profile slope deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="gear.f_f" valueReference="107" description="nominal profile form deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="gear.Err" valueReference="108" description="nominal irregularity (standard deviation) of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="pinion.bearing_force_x" valueReference="200" description="spring force the pinion bearing takes, x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="pinion.bearing_force_y" valueReference="201" description="spring force the pinion bearing takes, y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="pinion.bearing_force_z" valueReference="202" description="spring force the pinion bearing takes, z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="gear.bearing_force_x" valueReference="203" description="spring force the gear bearing takes, x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="gear.bearing_force_y" valueReference="204" description="spring force the gear bearing takes, y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="gear.bearing_force_z" valueReference="205" description="spring force the gear bearing takes, z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="pinion.acceleration_x" valueReference="206" description="pinion acceleration, x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="pinion.acceleration_y" valueReference="207" description="pinion acceleration, y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="pinion.acceleration_z" valueReference="208" description="pinion acceleration, z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="gear.acceleration_x" valueReference="209" description="gear acceleration, x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="gear.acceleration_y" valueReference="210" description="gear acceleration, y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="gear.acceleration_z" valueReference="211" description="gear acceleration, z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="vibration.acceleration_x" valueReference="212" description="sum of both gears' accelerations, x (the sensor)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="vibration.acceleration_y" valueReference="213" description="sum of both gears' accelerations, y (the sensor)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="vibration.acceleration_z" valueReference="214" description="sum of both gears' accelerations, z (the sensor)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="mesh.contact_angle" valueReference="215" description="angle of the resultant mesh force to the pitch-circle tangent" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="mesh.force" valueReference="216" description="sum of the pair forces (drive flank positive)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="mesh.stiffness" valueReference="217" description="stiffness of the pairs in contact now" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <!-- 71 -->
+    <ScalarVariable name="mesh.transmission_error" valueReference="218" description="dynamic transmission error r_bp phi_p - r_bg phi_g" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 72 -->
+    <ScalarVariable name="mesh.pairs_in_contact" valueReference="219" description="number of tooth pairs touching" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 73 -->
+    <ScalarVariable name="mesh.in_contact" valueReference="220" description="any tooth pair touching" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 74 -->
+    <ScalarVariable name="fault.displacement_error" valueReference="221" description="displacement error of the faulty pair now (0 out of mesh)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- 75 -->
+    <ScalarVariable name="pinion.angle" valueReference="222" description="accumulated pinion angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 76 -->
+    <ScalarVariable name="pinion.speed" valueReference="223" description="pinion speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <!-- 77 -->
+    <ScalarVariable name="gear.angle" valueReference="224" description="accumulated gear angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="gear.speed" valueReference="225" description="gear speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <!-- 79 -->
+    <ScalarVariable name="brake.speed" valueReference="226" description="brake speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <!-- 80 -->
+    <ScalarVariable name="motor.torque" valueReference="227" description="torque the motor delivers to the input shaft" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

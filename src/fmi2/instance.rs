@@ -1,0 +1,681 @@
+//! One FMU instance and the behaviour of every FMI 2.0 function on it, generic over the model.
+//! The C ABI wrappers in `exports` only convert pointers; every rule lives here.
+//!
+//! Rules that hold throughout:
+//! - a call in a state the standard does not allow is refused with "illegal call sequence";
+//! - a refused call (bad value, bad state, bad argument) changes nothing, so the instance stays
+//!   usable;
+//! - a panic never crosses the C boundary: it is caught, logged, and returned as fmi2Error.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use fmi_sys::fmi2::*;
+use serde::{Deserialize, Serialize};
+
+use super::state_machine::{Function, State};
+use super::{Causality, CoSimulation, Value, VarType, Values, Variability, Variable};
+
+pub const OK: fmi2Status = fmi2Status_fmi2OK;
+pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
+pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
+
+type Logger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+
+/// Relative tolerance on communication points and the stop time.
+fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+pub struct Instance<M: CoSimulation> {
+    name: CString,
+    logger: Logger,
+    env: fmi2ComponentEnvironment,
+    logging_on: bool,
+    /// Enabled flag per category of `ModelInfo::log_categories`.
+    categories: Vec<bool>,
+    pub state: State,
+    values: Values,
+    model: Option<M>,
+    /// Parameter values the model was built from: it is rebuilt when they change.
+    built_from: Option<Vec<Value>>,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    /// Strings handed out by fmi2GetString stay valid until the next call.
+    strings: Vec<CString>,
+}
+
+/// The FMU state by value: the FMI state, every variable, the time and the model's snapshot.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Saved<S> {
+    state: State,
+    values: Values,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    model: Option<S>,
+}
+
+/// Serialized FMU state: magic, format version, GUID, then the postcard encoding of `Saved`.
+const MAGIC: &[u8; 8] = b"GDFMUST\0";
+const FORMAT_VERSION: u32 = 1;
+
+fn parameter_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
+    M::table()
+        .vars
+        .iter()
+        .zip(&values.0)
+        .filter(|(v, _)| v.causality == Causality::Parameter)
+        .map(|(_, x)| x.clone())
+        .collect()
+}
+
+impl<M: CoSimulation> Instance<M> {
+    /// Log through the importer's logger: the category is never NULL, the environment is handed
+    /// back as given, and the text goes through "%s". Errors and warnings are always delivered;
+    /// other categories only while debug logging is on for them.
+    pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
+        let infos = M::info().log_categories;
+        let idx = infos.iter().position(|c| c.0 == category);
+        let always = status == ERROR || status == WARNING;
+        let enabled = self.logging_on && idx.is_some_and(|i| self.categories[i]);
+        if !(always || enabled) {
+            return;
+        }
+        let cat = CString::new(category).unwrap_or_else(|_| c"logAll".to_owned());
+        let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the importer's logger, with NUL-terminated strings that outlive the call.
+        unsafe { (self.logger)(self.env, self.name.as_ptr(), status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr()) };
+    }
+
+    fn error(&self, message: &str) -> fmi2Status {
+        self.log(ERROR, "logStatusError", message);
+        ERROR
+    }
+
+    fn info(&self, message: &str) {
+        self.log(OK, "logAll", message);
+    }
+
+    /// Build or refresh the model from the current parameters when they changed.
+    fn ensure_model(&mut self) -> Result<(), String> {
+        let params = parameter_values::<M>(&self.values);
+        if self.model.is_none() || self.built_from.as_ref() != Some(&params) {
+            let model = M::build(&self.values)?;
+            self.model = Some(model);
+            self.built_from = Some(params);
+        }
+        if let Some(m) = &self.model {
+            m.publish(&mut self.values);
+        }
+        Ok(())
+    }
+}
+
+/// Run `f` on the instance if `function` is allowed in its state; catch any panic.
+pub fn with_instance<M: CoSimulation>(
+    c: fmi2Component,
+    name: &str,
+    function: Function,
+    f: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+) -> fmi2Status {
+    if c.is_null() {
+        return ERROR;
+    }
+    // SAFETY: a non-null component is one this library returned from fmi2Instantiate.
+    let inst = unsafe { &mut *(c as *mut Instance<M>) };
+    if !function.is_allowed_in(inst.state) {
+        return inst.error(&format!("{name}: illegal call sequence: not allowed in state {:?}", inst.state));
+    }
+    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
+        Ok(s) => s,
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            inst.state = State::Error;
+            inst.error(&format!("{name}: internal error (caught panic: {what}); reset or free the instance"))
+        }
+    }
+}
+
+/// Catch panics of functions without an instance.
+pub fn guarded<T>(fallback: T, f: impl FnOnce() -> T) -> T {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+}
+
+unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        // SAFETY: the caller passes a NUL-terminated string.
+        unsafe { CStr::from_ptr(p) }.to_str().ok()
+    }
+}
+
+/// fmi2Instantiate. NULL on any refusal (after logging it where a logger exists).
+pub unsafe fn instantiate<M: CoSimulation>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    guarded(std::ptr::null_mut(), || {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null pointer to the importer's callback struct.
+        let cb = unsafe { &*functions };
+        let Some(logger) = cb.logger else {
+            return std::ptr::null_mut(); // a NULL logger is refused: errors could not be reported
+        };
+        let name = unsafe { cstr(instance_name) }.unwrap_or("");
+        let info = M::info();
+        let inst = Instance::<M> {
+            name: CString::new(name).unwrap_or_default(),
+            logger,
+            env: cb.componentEnvironment,
+            logging_on: logging_on != 0,
+            categories: vec![true; info.log_categories.len()],
+            state: State::Instantiated,
+            values: M::table().start_values(),
+            model: None,
+            built_from: None,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            strings: Vec::new(),
+        };
+        if name.is_empty() {
+            inst.error("fmi2Instantiate: instanceName must be a non-empty string");
+            return std::ptr::null_mut();
+        }
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            inst.error("fmi2Instantiate: this FMU supports Co-Simulation only (fmuType = fmi2CoSimulation)");
+            return std::ptr::null_mut();
+        }
+        let expected = super::guid::<M>();
+        match unsafe { cstr(guid) } {
+            Some(g) if g == expected => {}
+            g => {
+                inst.error(&format!("fmi2Instantiate: GUID {:?} does not match this FMU's {expected}", g.unwrap_or("NULL")));
+                return std::ptr::null_mut();
+            }
+        }
+        inst.info(&format!("fmi2Instantiate: {} instantiated", info.model_identifier));
+        Box::into_raw(Box::new(inst)) as fmi2Component
+    })
+}
+
+pub fn free_instance<M: CoSimulation>(c: fmi2Component) {
+    guarded((), || {
+        if c.is_null() {
+            return;
+        }
+        // SAFETY: a component returned by fmi2Instantiate, freed once.
+        let inst = unsafe { &*(c as *mut Instance<M>) };
+        if !Function::FreeInstance.is_allowed_in(inst.state) {
+            inst.error("fmi2FreeInstance: illegal call sequence");
+            return;
+        }
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    })
+}
+
+pub fn set_debug_logging<M: CoSimulation>(inst: &mut Instance<M>, on: bool, categories: &[&str]) -> fmi2Status {
+    let infos = M::info().log_categories;
+    let mut enabled = vec![categories.is_empty(); infos.len()];
+    for c in categories {
+        match infos.iter().position(|i| i.0 == *c) {
+            Some(i) => enabled[i] = true,
+            None => {
+                let known: Vec<&str> = infos.iter().map(|i| i.0).collect();
+                return inst.error(&format!("fmi2SetDebugLogging: unknown category {c:?}; known: {known:?}"));
+            }
+        }
+    }
+    inst.logging_on = on;
+    inst.categories = if on { enabled } else { vec![true; infos.len()] };
+    OK
+}
+
+pub fn setup_experiment<M: CoSimulation>(inst: &mut Instance<M>, start: f64, stop: Option<f64>) -> fmi2Status {
+    if !start.is_finite() {
+        return inst.error(&format!("fmi2SetupExperiment: startTime = {start} must be finite"));
+    }
+    if let Some(s) = stop {
+        if !(s.is_finite() && s >= start) {
+            return inst.error(&format!("fmi2SetupExperiment: stopTime = {s} must be finite and >= startTime = {start}"));
+        }
+    }
+    inst.start_time = start;
+    inst.time = start;
+    inst.stop_time = stop;
+    OK
+}
+
+pub fn enter_initialization_mode<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
+    inst.state = State::InitializationMode;
+    OK
+}
+
+pub fn exit_initialization_mode<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
+    // A bad parameter combination is reported here; the instance stays in initialization mode
+    // so the importer can correct the value and try again.
+    if let Err(e) = inst.ensure_model() {
+        return inst.error(&format!("fmi2ExitInitializationMode: {e}"));
+    }
+    inst.state = State::StepComplete;
+    inst.info("fmi2ExitInitializationMode: model built, at static equilibrium");
+    OK
+}
+
+pub fn terminate<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
+    inst.state = State::Terminated;
+    OK
+}
+
+pub fn reset<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
+    inst.values = M::table().start_values();
+    inst.model = None;
+    inst.built_from = None;
+    inst.time = 0.0;
+    inst.start_time = 0.0;
+    inst.stop_time = None;
+    inst.state = State::Instantiated;
+    OK
+}
+
+/// Look a value reference up, checking it names a variable of the type the function handles.
+fn lookup<M: CoSimulation>(inst: &Instance<M>, func: &str, vr: u32, want: &[VarType]) -> Result<usize, fmi2Status> {
+    let table = M::table();
+    let Some(i) = table.index_of_vr(vr) else {
+        return Err(inst.error(&format!("{func}: unknown value reference {vr}")));
+    };
+    let v = &table.vars[i];
+    let ok = want.iter().any(|w| match (w, v.ty) {
+        (VarType::Enumeration(_), VarType::Enumeration(_)) => true,
+        (a, b) => *a == b,
+    });
+    if !ok {
+        return Err(inst.error(&format!("{func}: value reference {vr} is {} of type {:?}", v.name, v.ty)));
+    }
+    Ok(i)
+}
+
+fn get_values<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], want: &[VarType]) -> Result<Vec<usize>, fmi2Status> {
+    let idx = vrs.iter().map(|&vr| lookup(inst, func, vr, want)).collect::<Result<Vec<_>, _>>()?;
+    // Before the end of initialisation, outputs and calculated parameters come from a model built
+    // on the current parameters.
+    if inst.state == State::InitializationMode
+        && idx.iter().any(|&i| matches!(M::table().vars[i].causality, Causality::Output | Causality::CalculatedParameter))
+    {
+        if let Err(e) = inst.ensure_model() {
+            return Err(inst.error(&format!("{func}: {e}")));
+        }
+    }
+    Ok(idx)
+}
+
+pub fn get_real<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+    match get_values(inst, "fmi2GetReal", vrs, &[VarType::Real]) {
+        Ok(idx) => {
+            for (o, i) in out.iter_mut().zip(idx) {
+                *o = inst.values.real(i);
+            }
+            OK
+        }
+        Err(s) => s,
+    }
+}
+
+pub fn get_integer<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [i32]) -> fmi2Status {
+    match get_values(inst, "fmi2GetInteger", vrs, &[VarType::Integer, VarType::Enumeration("")]) {
+        Ok(idx) => {
+            for (o, i) in out.iter_mut().zip(idx) {
+                *o = inst.values.integer(i);
+            }
+            OK
+        }
+        Err(s) => s,
+    }
+}
+
+pub fn get_boolean<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [fmi2Boolean]) -> fmi2Status {
+    match get_values(inst, "fmi2GetBoolean", vrs, &[VarType::Boolean]) {
+        Ok(idx) => {
+            for (o, i) in out.iter_mut().zip(idx) {
+                *o = inst.values.boolean(i) as fmi2Boolean;
+            }
+            OK
+        }
+        Err(s) => s,
+    }
+}
+
+pub fn get_string<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [fmi2String]) -> fmi2Status {
+    match get_values(inst, "fmi2GetString", vrs, &[VarType::String]) {
+        Ok(idx) => {
+            inst.strings = idx
+                .iter()
+                .map(|&i| match &inst.values.0[i] {
+                    Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
+                    _ => CString::default(),
+                })
+                .collect();
+            for (o, s) in out.iter_mut().zip(&inst.strings) {
+                *o = s.as_ptr();
+            }
+            OK
+        }
+        Err(s) => s,
+    }
+}
+
+/// May this variable be set now? (FMI 2.0 §3.2.3: fixed parameters only before the end of
+/// initialisation; inputs in every settable state; outputs and calculated parameters never.)
+fn check_settable<M: CoSimulation>(inst: &Instance<M>, func: &str, v: &Variable) -> Result<(), fmi2Status> {
+    let ok = match (v.causality, v.variability, inst.state) {
+        (Causality::Input, _, _) => true,
+        (Causality::Parameter, Variability::Tunable, _) => true,
+        (Causality::Parameter, _, State::Instantiated | State::InitializationMode) => true,
+        (Causality::Parameter, _, _) => {
+            return Err(inst.error(&format!(
+                "{func}: {} is a fixed parameter: it can be set only before fmi2ExitInitializationMode (use fmi2Reset to change it)",
+                v.name
+            )))
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(inst.error(&format!("{func}: {} is {:?}: it cannot be set", v.name, v.causality)))
+    }
+}
+
+fn check_range<M: CoSimulation>(inst: &Instance<M>, func: &str, v: &Variable, x: f64) -> Result<(), fmi2Status> {
+    let bad = !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m);
+    if bad {
+        let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+        return Err(inst.error(&format!(
+            "{func}: {} = {x}{unit} is out of range: allowed {}{unit}; the value was not set",
+            v.name,
+            v.range_text()
+        )));
+    }
+    if let (VarType::Enumeration(t), Some(e)) = (v.ty, M::info().enum_types.iter().find(|e| matches!(v.ty, VarType::Enumeration(n) if n == e.name))) {
+        if !e.items.iter().any(|i| i.1 as f64 == x) {
+            let items: Vec<String> = e.items.iter().map(|i| format!("{} = {}", i.1, i.0)).collect();
+            return Err(inst.error(&format!("{func}: {} = {x} is not an item of {t}: allowed {}", v.name, items.join(", "))));
+        }
+    }
+    Ok(())
+}
+
+/// Check every value first, then set them all: a refused call changes nothing.
+fn set_values<M: CoSimulation>(
+    inst: &mut Instance<M>,
+    func: &str,
+    vrs: &[u32],
+    want: &[VarType],
+    values: Vec<Value>,
+    as_f64: impl Fn(&Value) -> Option<f64>,
+) -> fmi2Status {
+    let mut idx = Vec::with_capacity(vrs.len());
+    for (&vr, x) in vrs.iter().zip(&values) {
+        let i = match lookup(inst, func, vr, want) {
+            Ok(i) => i,
+            Err(s) => return s,
+        };
+        let v = &M::table().vars[i];
+        if let Err(s) = check_settable(inst, func, v) {
+            return s;
+        }
+        if let Some(f) = as_f64(x) {
+            if let Err(s) = check_range(inst, func, v, f) {
+                return s;
+            }
+        }
+        idx.push(i);
+    }
+    for (i, x) in idx.into_iter().zip(values) {
+        inst.values.set(i, x);
+    }
+    OK
+}
+
+pub fn set_real<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+    let values = vals.iter().map(|&x| Value::Real(x)).collect();
+    set_values(inst, "fmi2SetReal", vrs, &[VarType::Real], values, |v| match v {
+        Value::Real(x) => Some(*x),
+        _ => None,
+    })
+}
+
+pub fn set_integer<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[i32]) -> fmi2Status {
+    let values = vals.iter().map(|&x| Value::Integer(x)).collect();
+    set_values(inst, "fmi2SetInteger", vrs, &[VarType::Integer, VarType::Enumeration("")], values, |v| match v {
+        Value::Integer(x) => Some(*x as f64),
+        _ => None,
+    })
+}
+
+pub fn set_boolean<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[fmi2Boolean]) -> fmi2Status {
+    let values = vals.iter().map(|&x| Value::Boolean(x != 0)).collect();
+    set_values(inst, "fmi2SetBoolean", vrs, &[VarType::Boolean], values, |_| None)
+}
+
+pub fn set_string<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[fmi2String]) -> fmi2Status {
+    let mut values = Vec::with_capacity(vals.len());
+    for &p in vals {
+        match unsafe { cstr(p) } {
+            Some(s) => values.push(Value::String(s.to_string())),
+            None => return inst.error("fmi2SetString: NULL or non-UTF-8 string"),
+        }
+    }
+    set_values(inst, "fmi2SetString", vrs, &[VarType::String], values, |_| None)
+}
+
+pub fn do_step<M: CoSimulation>(inst: &mut Instance<M>, t: f64, h: f64) -> fmi2Status {
+    if !(h.is_finite() && h > 0.0) {
+        return inst.error(&format!("fmi2DoStep: communicationStepSize = {h} must be > 0"));
+    }
+    if !t.is_finite() || (t - inst.time).abs() > time_tolerance(inst.time) {
+        return inst.error(&format!(
+            "fmi2DoStep: currentCommunicationPoint = {t} s does not match the FMU time {} s",
+            inst.time
+        ));
+    }
+    if let Some(stop) = inst.stop_time {
+        if t + h > stop + time_tolerance(stop) {
+            return inst.error(&format!("fmi2DoStep: the step to {} s passes stopTime = {stop} s", t + h));
+        }
+    }
+    let values = inst.values.clone();
+    let Some(model) = inst.model.as_mut() else {
+        return inst.error("fmi2DoStep: no model (internal)");
+    };
+    match model.do_step(h, &values) {
+        Ok(()) => {
+            model.publish(&mut inst.values);
+            inst.time = t + h;
+            OK
+        }
+        Err(e) => {
+            inst.state = State::Error;
+            inst.error(&format!("fmi2DoStep: {e}"))
+        }
+    }
+}
+
+pub fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut fmi2FMUstate) -> fmi2Status {
+    if out.is_null() {
+        return inst.error("fmi2GetFMUstate: FMUstate pointer is NULL");
+    }
+    let saved = Saved {
+        state: inst.state,
+        values: inst.values.clone(),
+        time: inst.time,
+        start_time: inst.start_time,
+        stop_time: inst.stop_time,
+        model: inst.model.as_ref().map(|m| m.snapshot()),
+    };
+    // SAFETY: `out` points to the importer's fmi2FMUstate slot.
+    unsafe {
+        if (*out).is_null() {
+            *out = Box::into_raw(Box::new(saved)) as *mut c_void;
+        } else {
+            // A state handed back for reuse is overwritten in place.
+            *((*out) as *mut Saved<M::Snapshot>) = saved;
+        }
+    }
+    OK
+}
+
+pub fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUstate) -> fmi2Status {
+    if s.is_null() {
+        return inst.error("fmi2SetFMUstate: FMUstate is NULL");
+    }
+    // SAFETY: a state this library allocated in fmi2GetFMUstate or fmi2DeSerializeFMUstate.
+    let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
+    let previous = (inst.values.clone(), inst.model.take(), inst.built_from.take());
+    inst.values = saved.values.clone();
+    if let Some(snap) = &saved.model {
+        if let Err(e) = inst.ensure_model_from_saved() {
+            (inst.values, inst.model, inst.built_from) = previous;
+            return inst.error(&format!("fmi2SetFMUstate: {e}"));
+        }
+        if let Some(m) = inst.model.as_mut() {
+            m.restore(snap);
+            m.publish(&mut inst.values);
+        }
+    } else {
+        // Keep a model already built for the same parameters; it is rebuilt when needed.
+        (inst.model, inst.built_from) = (previous.1, previous.2);
+    }
+    inst.state = saved.state;
+    inst.time = saved.time;
+    inst.start_time = saved.start_time;
+    inst.stop_time = saved.stop_time;
+    OK
+}
+
+impl<M: CoSimulation> Instance<M> {
+    fn ensure_model_from_saved(&mut self) -> Result<(), String> {
+        let params = parameter_values::<M>(&self.values);
+        self.model = Some(M::build(&self.values)?);
+        self.built_from = Some(params);
+        Ok(())
+    }
+}
+
+pub fn free_fmu_state<M: CoSimulation>(_inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
+    if s.is_null() {
+        return OK;
+    }
+    // SAFETY: a state this library allocated; the slot is cleared after freeing it.
+    unsafe {
+        if !(*s).is_null() {
+            drop(Box::from_raw(*s as *mut Saved<M::Snapshot>));
+            *s = std::ptr::null_mut();
+        }
+    }
+    OK
+}
+
+pub fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, String> {
+    if s.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    // SAFETY: a state this library allocated.
+    let saved = unsafe { &*(s as *const Saved<M::Snapshot>) };
+    let mut bytes = MAGIC.to_vec();
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    let guid = super::guid::<M>();
+    bytes.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    bytes.extend_from_slice(guid.as_bytes());
+    bytes.extend(postcard::to_stdvec(saved).map_err(|e| e.to_string())?);
+    Ok(bytes)
+}
+
+pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, String> {
+    let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or("not a serialized GearDyn FMU state (bad magic)")?;
+    let (ver, rest) = rest.split_at_checked(4).ok_or("truncated FMU state")?;
+    let ver = u32::from_le_bytes(ver.try_into().unwrap());
+    if ver != FORMAT_VERSION {
+        return Err(format!("FMU state format version {ver}; this FMU reads version {FORMAT_VERSION}"));
+    }
+    let (len, rest) = rest.split_at_checked(4).ok_or("truncated FMU state")?;
+    let len = u32::from_le_bytes(len.try_into().unwrap()) as usize;
+    let (guid, rest) = rest.split_at_checked(len).ok_or("truncated FMU state")?;
+    if guid != super::guid::<M>().as_bytes() {
+        return Err("FMU state was saved by an FMU with another interface (GUID differs)".into());
+    }
+    postcard::from_bytes(rest).map_err(|e| format!("corrupt FMU state: {e}"))
+}
+
+pub fn get_real_status<M: CoSimulation>(inst: &mut Instance<M>, kind: fmi2StatusKind, out: &mut f64) -> fmi2Status {
+    if kind == fmi2StatusKind_fmi2LastSuccessfulTime {
+        *out = inst.time;
+        OK
+    } else {
+        inst.log(DISCARD, "logStatusDiscard", "fmi2GetRealStatus: only fmi2LastSuccessfulTime is provided");
+        DISCARD
+    }
+}
+
+pub fn get_status_kind<M: CoSimulation>(inst: &mut Instance<M>, func: &str, kind: fmi2StatusKind) -> Result<bool, fmi2Status> {
+    match kind {
+        k if k == fmi2StatusKind_fmi2DoStepStatus => Ok(true),
+        k if k == fmi2StatusKind_fmi2Terminated => Ok(false),
+        _ => {
+            inst.log(DISCARD, "logStatusDiscard", &format!("{func}: status kind {kind} is not provided"));
+            Err(DISCARD)
+        }
+    }
+}
+
+pub fn unsupported<M: CoSimulation>(inst: &mut Instance<M>, func: &str, why: &str) -> fmi2Status {
+    inst.error(&format!("{func}: not supported: {why}"))
+}
+
+/// Slices from C arrays; NULL with n = 0 is an empty slice.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: the caller's array of n elements.
+        Some(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: the caller's array of n elements.
+        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+impl<M: CoSimulation> Instance<M> {
+    pub fn null_argument(&self, func: &str) -> fmi2Status {
+        self.error(&format!("{func}: NULL array with a non-zero count"))
+    }
+    pub fn store_deserialized(&self, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
+        Box::into_raw(Box::new(saved)) as fmi2FMUstate
+    }
+    pub fn report(&self, func: &str, e: &str) -> fmi2Status {
+        self.error(&format!("{func}: {e}"))
+    }
+}

@@ -1,0 +1,117 @@
+//! The FMI 2.0 Co-Simulation layer. It knows a model only through the `CoSimulation` trait and
+//! its variable table: the C ABI, the state machine, logging, get/set with range checks and FMU
+//! state live here; what a variable means lives with the model.
+
+pub mod exports;
+/// The FMI 2.0 C types (fmi-sys bindings of the official headers).
+pub use fmi_sys::fmi2 as sys;
+pub mod instance;
+pub mod state_machine;
+pub mod variables;
+
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+use std::collections::HashMap;
+
+pub use variables::{Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
+
+/// A variable's current value, in the table's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// The table with its lookups.
+pub struct VariableTable {
+    pub vars: &'static [Variable],
+    by_vr: HashMap<u32, usize>,
+    by_name: HashMap<&'static str, usize>,
+}
+
+impl VariableTable {
+    pub fn new(vars: &'static [Variable]) -> Self {
+        let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
+        let by_name = vars.iter().enumerate().map(|(i, v)| (v.name, i)).collect();
+        VariableTable { vars, by_vr, by_name }
+    }
+    pub fn index_of_vr(&self, vr: u32) -> Option<usize> {
+        self.by_vr.get(&vr).copied()
+    }
+    /// Index by name; panics on a name not in the table (a programming error, caught in tests).
+    pub fn index(&self, name: &str) -> usize {
+        *self.by_name.get(name).unwrap_or_else(|| panic!("no variable named {name}"))
+    }
+    pub fn start_values(&self) -> Values {
+        Values(
+            self.vars
+                .iter()
+                .map(|v| match (v.ty, v.start) {
+                    (_, Start::Real(x)) => Value::Real(x),
+                    (_, Start::Integer(x)) => Value::Integer(x),
+                    (_, Start::Boolean(x)) => Value::Boolean(x),
+                    (_, Start::String(x)) => Value::String(x.to_string()),
+                    (VarType::Real, Start::None) => Value::Real(0.0),
+                    (VarType::Integer | VarType::Enumeration(_), Start::None) => Value::Integer(0),
+                    (VarType::Boolean, Start::None) => Value::Boolean(false),
+                    (VarType::String, Start::None) => Value::String(String::new()),
+                })
+                .collect(),
+        )
+    }
+}
+
+/// All current values, indexed like the table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values(pub Vec<Value>);
+
+impl Values {
+    pub fn real(&self, i: usize) -> f64 {
+        match &self.0[i] {
+            Value::Real(x) => *x,
+            v => panic!("variable {i} is not Real: {v:?}"),
+        }
+    }
+    pub fn integer(&self, i: usize) -> i32 {
+        match &self.0[i] {
+            Value::Integer(x) => *x,
+            v => panic!("variable {i} is not Integer: {v:?}"),
+        }
+    }
+    pub fn boolean(&self, i: usize) -> bool {
+        match &self.0[i] {
+            Value::Boolean(x) => *x,
+            v => panic!("variable {i} is not Boolean: {v:?}"),
+        }
+    }
+    pub fn set(&mut self, i: usize, v: Value) {
+        self.0[i] = v;
+    }
+}
+
+/// What the FMI layer needs of a model.
+pub trait CoSimulation: Sized + 'static {
+    /// The model's evolving state, by value (FMU state, serialisation).
+    type Snapshot: Clone + Serialize + DeserializeOwned;
+    fn info() -> &'static ModelInfo;
+    fn table() -> &'static VariableTable;
+    /// Build from all current values. The error text names the variable, its value and the
+    /// allowed range.
+    fn build(values: &Values) -> Result<Self, String>;
+    /// Write outputs and calculated parameters into `values`.
+    fn publish(&self, values: &mut Values);
+    /// Advance by h > 0 with the inputs in `values`.
+    fn do_step(&mut self, h: f64, values: &Values) -> Result<(), String>;
+    fn snapshot(&self) -> Self::Snapshot;
+    fn restore(&mut self, s: &Self::Snapshot);
+}
+
+/// modelDescription.xml of a model.
+pub fn model_description<M: CoSimulation>() -> String {
+    variables::model_description(M::info(), M::table().vars)
+}
+
+pub fn guid<M: CoSimulation>() -> String {
+    variables::interface_guid(M::info(), M::table().vars)
+}

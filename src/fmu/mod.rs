@@ -1,0 +1,155 @@
+//! The GearDyn FMU: the model behind the generic FMI 2.0 layer. It maps the variable table
+//! onto `Parameters`, `Inputs` and `Outputs`; the FMI layer never sees a gear.
+
+pub mod variables;
+
+use std::sync::OnceLock;
+
+use crate::fmi2::{CoSimulation, ModelInfo, Value, Values, VariableTable};
+use crate::model::{ContactModel, Inputs, Parameters, Simulation, State};
+use variables::{ParamKind, ReadKind};
+
+pub struct GearDynFmu {
+    sim: Simulation,
+}
+
+struct Indices {
+    params: Vec<(usize, variables::Param)>,
+    readings: Vec<(usize, variables::Reading)>,
+    motor_speed: usize,
+    brake_torque: usize,
+}
+
+fn indices() -> &'static Indices {
+    static I: OnceLock<Indices> = OnceLock::new();
+    I.get_or_init(|| {
+        let t = GearDynFmu::table();
+        Indices {
+            params: variables::parameters().into_iter().map(|p| (t.index(p.name), p)).collect(),
+            readings: variables::calculated()
+                .into_iter()
+                .chain(variables::outputs())
+                .map(|r| (t.index(r.name), r))
+                .collect(),
+            motor_speed: t.index("motor.speed"),
+            brake_torque: t.index("brake.torque"),
+        }
+    })
+}
+
+/// Parameters from the FMU's current values.
+pub fn parameters_from(values: &Values) -> Parameters {
+    let mut p = Parameters::set_a();
+    for (i, param) in &indices().params {
+        match &param.kind {
+            ParamKind::Real(_, set) => set(&mut p, values.real(*i)),
+            ParamKind::Integer(_, set) => set(&mut p, values.integer(*i)),
+            ParamKind::Boolean(_, set) => set(&mut p, values.boolean(*i)),
+            ParamKind::ContactModel => {
+                p.contact_model = if values.integer(*i) == 2 { ContactModel::Linear } else { ContactModel::Unilateral }
+            }
+        }
+    }
+    p
+}
+
+pub fn inputs_from(values: &Values) -> Inputs {
+    let ix = indices();
+    Inputs { motor_speed: values.real(ix.motor_speed), brake_torque: values.real(ix.brake_torque) }
+}
+
+/// Start values that turn the default (set A) into the given parameter set: `(name, value)` for
+/// every parameter that differs, values as the FMU takes them (SI, integers, booleans).
+pub fn start_values_for(p: &Parameters) -> Vec<(&'static str, Value)> {
+    let a = Parameters::set_a();
+    let mut out = vec![];
+    for (_, param) in &indices().params {
+        let (x, y) = match &param.kind {
+            ParamKind::Real(get, _) => (Value::Real(get(p)), Value::Real(get(&a))),
+            ParamKind::Integer(get, _) => (Value::Integer(get(p)), Value::Integer(get(&a))),
+            ParamKind::Boolean(get, _) => (Value::Boolean(get(p)), Value::Boolean(get(&a))),
+            ParamKind::ContactModel => (
+                Value::Integer(variables::contact_model_value(p.contact_model)),
+                Value::Integer(variables::contact_model_value(a.contact_model)),
+            ),
+        };
+        if x != y {
+            out.push((param.name, x));
+        }
+    }
+    out
+}
+
+/// The set B start values as JSON (`{"name": value, ...}`), e.g. for fmpy's `start_values`.
+pub fn set_b_json() -> String {
+    let items: Vec<String> = start_values_for(&Parameters::set_b())
+        .into_iter()
+        .map(|(n, v)| {
+            let text = match v {
+                Value::Real(x) => format!("{x:?}"),
+                Value::Integer(x) => x.to_string(),
+                Value::Boolean(x) => x.to_string(),
+                Value::String(s) => format!("{s:?}"),
+            };
+            format!("  \"{n}\": {text}")
+        })
+        .collect();
+    format!("{{\n{}\n}}\n", items.join(",\n"))
+}
+
+impl CoSimulation for GearDynFmu {
+    type Snapshot = State;
+
+    fn info() -> &'static ModelInfo {
+        &variables::INFO
+    }
+
+    fn table() -> &'static VariableTable {
+        static T: OnceLock<VariableTable> = OnceLock::new();
+        T.get_or_init(|| VariableTable::new(Box::leak(variables::rows().into_boxed_slice())))
+    }
+
+    fn build(values: &Values) -> Result<Self, String> {
+        let sim = Simulation::with_inputs(parameters_from(values), inputs_from(values)).map_err(|e| e.to_string())?;
+        Ok(GearDynFmu { sim })
+    }
+
+    fn publish(&self, values: &mut Values) {
+        let o = self.sim.outputs();
+        for (i, r) in &indices().readings {
+            let v = match r.kind {
+                ReadKind::Real(f) => Value::Real(f(&o)),
+                ReadKind::Integer(f) => Value::Integer(f(&o)),
+                ReadKind::Boolean(f) => Value::Boolean(f(&o)),
+                ReadKind::Calculated(f) => Value::Real(f(&self.sim)),
+            };
+            values.set(*i, v);
+        }
+    }
+
+    fn do_step(&mut self, h: f64, values: &Values) -> Result<(), String> {
+        self.sim.advance(h, inputs_from(values)).map_err(|e| e.to_string())
+    }
+
+    fn snapshot(&self) -> State {
+        self.sim.state().clone()
+    }
+
+    fn restore(&mut self, s: &State) {
+        self.sim.set_state(s.clone());
+    }
+}
+
+/// modelDescription.xml of GearDyn, as checked in under `modelDescription/`.
+pub fn model_description() -> String {
+    crate::fmi2::model_description::<GearDynFmu>()
+}
+
+/// The FMU's documentation page (documentation/index.html).
+pub fn documentation() -> String {
+    let intro = "<p>FMI 2.0 Co-Simulation. Defaults are set A of the paper (17/49 teeth, module 2.5 mm, DIN 10); \
+                 set B (17/38, module 3 mm, DIN 7) ships as <code>GearDyn_setB.json</code> beside the FMU. \
+                 All values in SI units; display units in brackets. Parameters are fixed: set them before \
+                 fmi2ExitInitializationMode. Inputs are held constant over a communication step.</p>";
+    crate::fmi2::variables::documentation_html(&variables::INFO, GearDynFmu::table().vars, intro)
+}

@@ -1,0 +1,333 @@
+//! GearDyn's variable table (MODEL §8): the single source of truth for value references, the
+//! modelDescription.xml, the start values and the get/set mapping. Start values are taken from
+//! `Parameters::set_a()` and `Inputs::default()`, so the FMU's defaults are the library's.
+
+use crate::fmi2::{Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
+use crate::model::simulation::Outputs;
+use crate::model::{ContactModel, Inputs, Parameters, Simulation};
+
+/// A parameter: its row and how it maps onto `Parameters`.
+pub struct Param {
+    pub name: &'static str,
+    pub vr: u32,
+    pub kind: ParamKind,
+    pub unit: Option<&'static str>,
+    pub display: Option<&'static str>,
+    pub min: f64,
+    pub max: f64,
+    pub description: &'static str,
+}
+
+pub enum ParamKind {
+    Real(fn(&Parameters) -> f64, fn(&mut Parameters, f64)),
+    Integer(fn(&Parameters) -> i32, fn(&mut Parameters, i32)),
+    Boolean(fn(&Parameters) -> bool, fn(&mut Parameters, bool)),
+    ContactModel,
+}
+
+/// An output or calculated parameter and how it is read.
+pub struct Reading {
+    pub name: &'static str,
+    pub vr: u32,
+    pub kind: ReadKind,
+    pub unit: Option<&'static str>,
+    pub display: Option<&'static str>,
+    pub description: &'static str,
+}
+
+pub enum ReadKind {
+    Real(fn(&Outputs) -> f64),
+    Integer(fn(&Outputs) -> i32),
+    Boolean(fn(&Outputs) -> bool),
+    Calculated(fn(&Simulation) -> f64),
+}
+
+pub const CONTACT_MODELS: &[(&str, i32, &str)] = &[
+    ("unilateral", 1, "drive-flank contact, clearance 2b, back-flank contact (the paper)"),
+    ("linear", 2, "k c for any sign, no backlash (the paper group's published code)"),
+];
+
+pub fn contact_model_value(m: ContactModel) -> i32 {
+    match m {
+        ContactModel::Unilateral => 1,
+        ContactModel::Linear => 2,
+    }
+}
+
+macro_rules! real {
+    ($name:expr, $vr:expr, $unit:expr, $disp:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr) => {
+        Param {
+            name: $name,
+            vr: $vr,
+            kind: ParamKind::Real(|$p: &Parameters| $field, |$p: &mut Parameters, v: f64| $field = v),
+            unit: $unit,
+            display: $disp,
+            min: $min,
+            max: $max,
+            description: $desc,
+        }
+    };
+}
+
+macro_rules! int {
+    ($name:expr, $vr:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr, $ty:ty) => {
+        Param {
+            name: $name,
+            vr: $vr,
+            kind: ParamKind::Integer(|$p: &Parameters| $field as i32, |$p: &mut Parameters, v: i32| $field = v as $ty),
+            unit: None,
+            display: None,
+            min: $min,
+            max: $max,
+            description: $desc,
+        }
+    };
+}
+
+const M: Option<&str> = Some("m");
+const MM: Option<&str> = Some("mm");
+const UM: Option<&str> = Some("um");
+
+/// Every parameter of MODEL §8, in interface order.
+pub fn parameters() -> Vec<Param> {
+    vec![
+        int!("pinion.teeth", 10, [5.0, 1000.0], "number of pinion teeth (driving gear)", |p| p.pinion.teeth, u32),
+        int!("gear.teeth", 11, [5.0, 1000.0], "number of gear teeth (driven gear)", |p| p.gear.teeth, u32),
+        real!("module", 12, M, MM, [1e-4, 0.1], "normal module", |p| p.module),
+        real!("face_width", 13, M, MM, [1e-4, 1.0], "face width b", |p| p.face_width),
+        real!("pressure_angle", 14, Some("rad"), Some("deg"), [10f64.to_radians(), 35f64.to_radians()], "pressure angle alpha", |p| p.pressure_angle),
+        real!("addendum_coefficient", 15, None, None, [0.5, 1.5], "addendum h_a* (in modules)", |p| p.addendum_coefficient),
+        real!("dedendum_coefficient", 16, None, None, [0.8, 2.0], "dedendum h_f* (in modules)", |p| p.dedendum_coefficient),
+        real!("fillet_radius_coefficient", 17, None, None, [0.0, 0.5], "basic rack fillet radius rho_f* (in modules)", |p| p.fillet_radius_coefficient),
+        real!("youngs_modulus", 18, Some("Pa"), Some("GPa"), [1e9, 1e12], "Young's modulus E of both gears", |p| p.youngs_modulus),
+        real!("poisson_ratio", 19, None, None, [0.0, 0.49], "Poisson's ratio nu", |p| p.poisson_ratio),
+        real!("pinion.bore_radius", 20, M, MM, [1e-4, 10.0], "pinion bore radius (fillet foundation)", |p| p.pinion.bore_radius),
+        real!("gear.bore_radius", 21, M, MM, [1e-4, 10.0], "gear bore radius (fillet foundation)", |p| p.gear.bore_radius),
+        real!("pinion.mass", 30, Some("kg"), None, [1e-6, 1e5], "pinion mass", |p| p.pinion.mass),
+        real!("gear.mass", 31, Some("kg"), None, [1e-6, 1e5], "gear mass", |p| p.gear.mass),
+        real!("pinion.polar_inertia", 32, Some("kg.m2"), None, [1e-12, 1e4], "pinion polar moment of inertia", |p| p.pinion.polar_inertia),
+        real!("gear.polar_inertia", 33, Some("kg.m2"), None, [1e-12, 1e4], "gear polar moment of inertia", |p| p.gear.polar_inertia),
+        real!("pinion.transverse_inertia", 34, Some("kg.m2"), None, [1e-12, 1e4], "pinion transverse moment of inertia (tilt)", |p| p.pinion.transverse_inertia),
+        real!("gear.transverse_inertia", 35, Some("kg.m2"), None, [1e-12, 1e4], "gear transverse moment of inertia (tilt)", |p| p.gear.transverse_inertia),
+        real!("brake.inertia", 36, Some("kg.m2"), None, [1e-12, 1e4], "brake polar moment of inertia", |p| p.brake_inertia),
+        real!("pinion.bearing_stiffness", 37, Some("N/m"), None, [1.0, 1e12], "pinion bearing stiffness, each of x, y, z", |p| p.pinion.bearing_stiffness),
+        real!("gear.bearing_stiffness", 38, Some("N/m"), None, [1.0, 1e12], "gear bearing stiffness, each of x, y, z", |p| p.gear.bearing_stiffness),
+        real!("pinion.tilt_stiffness", 39, Some("N.m/rad"), None, [1.0, 1e12], "pinion tilt stiffness, both axes", |p| p.pinion.tilt_stiffness),
+        real!("gear.tilt_stiffness", 40, Some("N.m/rad"), None, [1.0, 1e12], "gear tilt stiffness, both axes", |p| p.gear.tilt_stiffness),
+        real!("pinion.shaft_stiffness", 41, Some("N.m/rad"), None, [1e-3, 1e12], "input shaft torsional stiffness, motor to pinion", |p| p.pinion.shaft_stiffness),
+        real!("gear.shaft_stiffness", 42, Some("N.m/rad"), None, [1e-3, 1e12], "output shaft torsional stiffness, gear to brake", |p| p.gear.shaft_stiffness),
+        real!("damping_ratio", 43, None, None, [1e-4, 0.99], "modal damping ratio of every mode", |p| p.damping_ratio),
+        real!("mesh.half_backlash", 60, M, UM, [0.0, 1e-3], "half the clearance between the flanks, b", |p| p.half_backlash),
+        Param { name: "mesh.contact_model", vr: 61, kind: ParamKind::ContactModel, unit: None, display: None, min: 1.0, max: 2.0, description: "contact law of a tooth pair" },
+        int!("pinion.grade", 62, [1.0, 12.0], "DIN 3962 precision grade of the pinion", |p| p.pinion.grade, u32),
+        int!("gear.grade", 63, [1.0, 12.0], "DIN 3962 precision grade of the gear", |p| p.gear.grade, u32),
+        real!("pinion.profile_cycles", 64, None, None, [0.0, 50.0], "nominal sine cycles of the pinion profile form deviation", |p| p.pinion.profile_cycles),
+        real!("gear.profile_cycles", 65, None, None, [0.0, 50.0], "nominal sine cycles of the gear profile form deviation", |p| p.gear.profile_cycles),
+        real!("profile_scatter", 66, None, None, [0.0, 0.5], "coefficient of variation of the per-tooth f_Ha, f_f, n", |p| p.profile_scatter),
+        int!("roughness_points", 67, [2.0, 10000.0], "points of the per-tooth roughness along the flank", |p| p.roughness_points, u32),
+        Param {
+            name: "profile_errors",
+            vr: 68,
+            kind: ParamKind::Boolean(|p| p.profile_errors, |p, v| p.profile_errors = v),
+            unit: None,
+            display: None,
+            min: 0.0,
+            max: 1.0,
+            description: "profile deviations on (false: ideal involutes)",
+        },
+        real!("fault.diameter", 80, M, MM, [0.0, 0.1], "diameter d of the cylindrical cut in the driven gear (0: healthy)", |p| p.fault_diameter),
+        int!("fault.tooth", 81, [0.0, 999.0], "faulty gear tooth (teeth numbered in the order they enter the mesh)", |p| p.fault_tooth, u32),
+        real!("fault.center_offset", 82, M, MM, [-0.1, 0.1], "cut centre moved along the flank from the pitch point (arc length, + toward the tip)", |p| p.fault_center_offset),
+        real!("fault.depth_ratio", 83, None, None, [0.01, 0.99], "depth of the cut as a fraction of d (0.5: centre on the flank)", |p| p.fault_depth_ratio),
+        Param {
+            name: "seed",
+            vr: 84,
+            kind: ParamKind::Integer(|p| p.seed as i32, |p, v| p.seed = v as u64),
+            unit: None,
+            display: None,
+            min: 0.0,
+            max: i32::MAX as f64,
+            description: "seed of the gear pair's profile deviations (ChaCha8)",
+        },
+        real!("solver.step", 85, Some("s"), Some("us"), [1e-9, 1e-3], "internal fixed step of the integrator", |p| p.solver_step),
+    ]
+}
+
+macro_rules! out {
+    ($name:expr, $vr:expr, $unit:expr, $disp:expr, $desc:expr, |$o:ident| $e:expr) => {
+        Reading { name: $name, vr: $vr, kind: ReadKind::Real(|$o: &Outputs| $e), unit: $unit, display: $disp, description: $desc }
+    };
+}
+
+macro_rules! calc {
+    ($name:expr, $vr:expr, $unit:expr, $disp:expr, $desc:expr, |$s:ident| $e:expr) => {
+        Reading { name: $name, vr: $vr, kind: ReadKind::Calculated(|$s: &Simulation| $e), unit: $unit, display: $disp, description: $desc }
+    };
+}
+
+pub fn calculated() -> Vec<Reading> {
+    vec![
+        calc!("contact_ratio", 100, None, None, "contact ratio eps = L / p_b", |s| s.geometry().contact_ratio),
+        calc!("mesh.mean_stiffness", 101, Some("N/m"), None, "mean mesh stiffness over a base pitch", |s| s.mesh_stiffness().mean),
+        calc!("mesh.frequency", 102, Some("Hz"), None, "mesh frequency at the start motor speed", |s| {
+            s.state().inputs.motor_speed * s.parameters().pinion.teeth as f64 / (2.0 * std::f64::consts::PI)
+        }),
+        calc!("pinion.f_Ha", 103, M, UM, "nominal profile slope deviation of the pinion grade", |s| s.profile_deviations().pinion_nominal.f_ha),
+        calc!("pinion.f_f", 104, M, UM, "nominal profile form deviation of the pinion grade", |s| s.profile_deviations().pinion_nominal.f_f),
+        calc!("pinion.Err", 105, M, UM, "nominal irregularity (standard deviation) of the pinion grade", |s| s.profile_deviations().pinion_nominal.err),
+        calc!("gear.f_Ha", 106, M, UM, "nominal profile slope deviation of the gear grade", |s| s.profile_deviations().gear_nominal.f_ha),
+        calc!("gear.f_f", 107, M, UM, "nominal profile form deviation of the gear grade", |s| s.profile_deviations().gear_nominal.f_f),
+        calc!("gear.Err", 108, M, UM, "nominal irregularity (standard deviation) of the gear grade", |s| s.profile_deviations().gear_nominal.err),
+    ]
+}
+
+const N: Option<&str> = Some("N");
+const ACC: Option<&str> = Some("m/s2");
+
+pub fn outputs() -> Vec<Reading> {
+    vec![
+        out!("pinion.bearing_force_x", 200, N, None, "spring force the pinion bearing takes, x", |o| o.pinion_bearing_force[0]),
+        out!("pinion.bearing_force_y", 201, N, None, "spring force the pinion bearing takes, y", |o| o.pinion_bearing_force[1]),
+        out!("pinion.bearing_force_z", 202, N, None, "spring force the pinion bearing takes, z", |o| o.pinion_bearing_force[2]),
+        out!("gear.bearing_force_x", 203, N, None, "spring force the gear bearing takes, x", |o| o.gear_bearing_force[0]),
+        out!("gear.bearing_force_y", 204, N, None, "spring force the gear bearing takes, y", |o| o.gear_bearing_force[1]),
+        out!("gear.bearing_force_z", 205, N, None, "spring force the gear bearing takes, z", |o| o.gear_bearing_force[2]),
+        out!("pinion.acceleration_x", 206, ACC, None, "pinion acceleration, x", |o| o.pinion_acceleration[0]),
+        out!("pinion.acceleration_y", 207, ACC, None, "pinion acceleration, y", |o| o.pinion_acceleration[1]),
+        out!("pinion.acceleration_z", 208, ACC, None, "pinion acceleration, z", |o| o.pinion_acceleration[2]),
+        out!("gear.acceleration_x", 209, ACC, None, "gear acceleration, x", |o| o.gear_acceleration[0]),
+        out!("gear.acceleration_y", 210, ACC, None, "gear acceleration, y", |o| o.gear_acceleration[1]),
+        out!("gear.acceleration_z", 211, ACC, None, "gear acceleration, z", |o| o.gear_acceleration[2]),
+        out!("vibration.acceleration_x", 212, ACC, None, "sum of both gears' accelerations, x (the sensor)", |o| o.vibration_acceleration[0]),
+        out!("vibration.acceleration_y", 213, ACC, None, "sum of both gears' accelerations, y (the sensor)", |o| o.vibration_acceleration[1]),
+        out!("vibration.acceleration_z", 214, ACC, None, "sum of both gears' accelerations, z (the sensor)", |o| o.vibration_acceleration[2]),
+        out!("mesh.contact_angle", 215, Some("rad"), Some("deg"), "angle of the resultant mesh force to the pitch-circle tangent", |o| o.mesh_contact_angle),
+        out!("mesh.force", 216, N, None, "sum of the pair forces (drive flank positive)", |o| o.mesh_force),
+        out!("mesh.stiffness", 217, Some("N/m"), None, "stiffness of the pairs in contact now", |o| o.mesh_stiffness),
+        out!("mesh.transmission_error", 218, M, UM, "dynamic transmission error r_bp phi_p - r_bg phi_g", |o| o.mesh_transmission_error),
+        Reading { name: "mesh.pairs_in_contact", vr: 219, kind: ReadKind::Integer(|o| o.mesh_pairs_in_contact as i32), unit: None, display: None, description: "number of tooth pairs touching" },
+        Reading { name: "mesh.in_contact", vr: 220, kind: ReadKind::Boolean(|o| o.mesh_in_contact), unit: None, display: None, description: "any tooth pair touching" },
+        out!("fault.displacement_error", 221, M, UM, "displacement error of the faulty pair now (0 out of mesh)", |o| o.fault_displacement_error),
+        out!("pinion.angle", 222, Some("rad"), Some("deg"), "accumulated pinion angle", |o| o.pinion_angle),
+        out!("pinion.speed", 223, Some("rad/s"), Some("rpm"), "pinion speed", |o| o.pinion_speed),
+        out!("gear.angle", 224, Some("rad"), Some("deg"), "accumulated gear angle", |o| o.gear_angle),
+        out!("gear.speed", 225, Some("rad/s"), Some("rpm"), "gear speed", |o| o.gear_speed),
+        out!("brake.speed", 226, Some("rad/s"), Some("rpm"), "brake speed", |o| o.brake_speed),
+        out!("motor.torque", 227, Some("N.m"), None, "torque the motor delivers to the input shaft", |o| o.motor_torque),
+    ]
+}
+
+pub const UNITS: &[Unit] = &[
+    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0, display: &[("mm", 1e3), ("um", 1e6)] },
+    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1, display: &[("deg", 57.29577951308232)] },
+    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1, display: &[("rpm", 9.549296585513721)] },
+    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0, display: &[("g", 0.10197162129779283)] },
+    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0, display: &[] },
+    Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0, display: &[] },
+    Unit { name: "N/m", kg: 1, m: 0, s: -2, rad: 0, display: &[("N/um", 1e-6)] },
+    Unit { name: "N.m/rad", kg: 1, m: 2, s: -2, rad: -1, display: &[] },
+    Unit { name: "kg", kg: 1, m: 0, s: 0, rad: 0, display: &[] },
+    Unit { name: "kg.m2", kg: 1, m: 2, s: 0, rad: 0, display: &[] },
+    Unit { name: "Pa", kg: 1, m: -1, s: -2, rad: 0, display: &[("GPa", 1e-9)] },
+    Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0, display: &[("ms", 1e3), ("us", 1e6)] },
+    Unit { name: "Hz", kg: 0, m: 0, s: -1, rad: 0, display: &[] },
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "GearDyn",
+    model_identifier: "GearDyn",
+    description: "Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)",
+    version: env!("CARGO_PKG_VERSION"),
+    generation_tool: concat!("GearDyn ", env!("CARGO_PKG_VERSION"), " (Rust)"),
+    default_experiment: (0.0, 2.0, 4e-5),
+    log_categories: &[
+        ("logStatusError", "errors: refused values and calls, failed steps"),
+        ("logStatusWarning", "warnings"),
+        ("logStatusDiscard", "status requests that are not provided"),
+        ("logAll", "every call of note: instantiation, initialisation"),
+    ],
+    units: UNITS,
+    enum_types: &[EnumType { name: "ContactModel", items: CONTACT_MODELS }],
+};
+
+/// The table rows: inputs, parameters, calculated parameters, outputs.
+pub fn rows() -> Vec<Variable> {
+    let a = Parameters::set_a();
+    let inputs = Inputs::default();
+    let mut v = vec![
+        Variable {
+            name: "motor.speed",
+            vr: 1,
+            ty: VarType::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            start: Start::Real(inputs.motor_speed),
+            unit: Some("rad/s"),
+            display_unit: Some("rpm"),
+            min: Some(-1e4),
+            max: Some(1e4),
+            description: "motor (input shaft) speed, prescribed",
+        },
+        Variable {
+            name: "brake.torque",
+            vr: 2,
+            ty: VarType::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            start: Start::Real(inputs.brake_torque),
+            unit: Some("N.m"),
+            display_unit: None,
+            min: Some(-1e5),
+            max: Some(1e5),
+            description: "brake load torque on the output shaft (positive opposes rotation)",
+        },
+    ];
+    for p in parameters() {
+        let (ty, start) = match &p.kind {
+            ParamKind::Real(get, _) => (VarType::Real, Start::Real(get(&a))),
+            ParamKind::Integer(get, _) => (VarType::Integer, Start::Integer(get(&a))),
+            ParamKind::Boolean(get, _) => (VarType::Boolean, Start::Boolean(get(&a))),
+            ParamKind::ContactModel => (VarType::Enumeration("ContactModel"), Start::Integer(contact_model_value(a.contact_model))),
+        };
+        let bounded = !matches!(p.kind, ParamKind::Boolean(..));
+        v.push(Variable {
+            name: p.name,
+            vr: p.vr,
+            ty,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start,
+            unit: p.unit,
+            display_unit: p.display,
+            min: bounded.then_some(p.min),
+            max: bounded.then_some(p.max),
+            description: p.description,
+        });
+    }
+    for (r, causality) in calculated().into_iter().map(|r| (r, Causality::CalculatedParameter)).chain(outputs().into_iter().map(|r| (r, Causality::Output))) {
+        let ty = match r.kind {
+            ReadKind::Real(_) | ReadKind::Calculated(_) => VarType::Real,
+            ReadKind::Integer(_) => VarType::Integer,
+            ReadKind::Boolean(_) => VarType::Boolean,
+        };
+        let variability = match (causality, ty) {
+            (Causality::CalculatedParameter, _) => Variability::Fixed,
+            (_, VarType::Real) => Variability::Continuous,
+            _ => Variability::Discrete,
+        };
+        v.push(Variable {
+            name: r.name,
+            vr: r.vr,
+            ty,
+            causality,
+            variability,
+            start: Start::None,
+            unit: r.unit,
+            display_unit: r.display,
+            min: None,
+            max: None,
+            description: r.description,
+        });
+    }
+    v
+}
