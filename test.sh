@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Runs every test of GearDyn. Installs what it needs first (idempotent).
+# Runs every test of GearDyn: Rust (library, FMU table, fmi-rs import) and Python (fmpy).
+# Installs what it needs first (scripts/setup.sh).
 set -euo pipefail
 cd "$(dirname "$0")"
-command -v cargo >/dev/null || { echo "cargo not found: install Rust (rustup) first" >&2; exit 1; }
-cargo test --release --all-targets
+scripts/setup.sh
+# --include-ignored: the tests that need the packed FMU and the Python environment, built above.
+cargo test --release --workspace --all-targets -- --include-ignored
+.venv/bin/python -m pytest -q tests/python

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what GearDyn needs and builds the FMU. Idempotent: a second run only rebuilds.
+#   - libclang-dev (fmi-sys generates the FMI 2.0 bindings with bindgen)
+#   - .venv: Python with the pinned packages of requirements.txt
+#   - target/fmu/GearDyn.fmu (cargo run --release -p fmu-build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+command -v cargo >/dev/null || { echo "setup: cargo not found: install Rust (rustup) first" >&2; exit 1; }
+
+if ! dpkg -s libclang-dev >/dev/null 2>&1; then
+    echo "setup: installing libclang-dev"
+    SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libclang-dev >/dev/null
+fi
+
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+    echo "setup: creating .venv"
+    "$PY" -m venv .venv
+fi
+if ! cmp -s requirements.txt .venv/.installed-requirements 2>/dev/null; then
+    echo "setup: installing the pinned Python packages"
+    .venv/bin/pip install -q --disable-pip-version-check -r requirements.txt
+    cp requirements.txt .venv/.installed-requirements
+fi
+
+cargo run --release -q -p fmu-build

@@ -1,0 +1,141 @@
+//! The variable table is the single source of truth: the checked-in modelDescription.xml, the
+//! start values and the library's parameter checks must all agree with it.
+use std::collections::HashSet;
+
+use geardyn::fmi2::variables::interface_guid;
+use geardyn::fmi2::{CoSimulation, Value, Values};
+use geardyn::fmu::{self, variables, GearDynFmu};
+use geardyn::model::parameters::check_ranges;
+use geardyn::model::{Inputs, Parameters};
+
+fn table() -> &'static geardyn::fmi2::VariableTable {
+    GearDynFmu::table()
+}
+
+#[test]
+fn checked_in_model_description_is_what_the_table_produces() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
+    let on_disk = std::fs::read_to_string(path).expect("modelDescription/modelDescription.xml");
+    assert!(
+        on_disk == fmu::model_description(),
+        "modelDescription/modelDescription.xml differs from the variable table: run `cargo run --release -p fmu-build -- --write-model-description`"
+    );
+}
+
+#[test]
+fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
+    let vars = table().vars;
+    let names: HashSet<_> = vars.iter().map(|v| v.name).collect();
+    let vrs: HashSet<_> = vars.iter().map(|v| v.vr).collect();
+    assert_eq!(names.len(), vars.len());
+    assert_eq!(vrs.len(), vars.len());
+    // A sample of MODEL §8, one per group.
+    for n in ["motor.speed", "brake.torque", "pinion.teeth", "gear.bore_radius", "pinion.tilt_stiffness", "mesh.contact_model",
+        "profile_errors", "fault.depth_ratio", "seed", "solver.step", "mesh.frequency", "gear.Err", "vibration.acceleration_z",
+        "mesh.pairs_in_contact", "mesh.in_contact", "motor.torque", "brake.speed", "fault.displacement_error"] {
+        assert!(names.contains(n), "{n} missing");
+    }
+    // MODEL §8: 2 inputs; 12 + 14 + 9 + 6 parameters; 9 calculated parameters; 28 outputs.
+    assert_eq!(vars.len(), 2 + 41 + 9 + 28);
+}
+
+#[test]
+fn start_values_are_set_a_and_the_default_inputs() {
+    let start = table().start_values();
+    assert_eq!(fmu::parameters_from(&start), Parameters::set_a());
+    assert_eq!(fmu::inputs_from(&start), Inputs::default());
+}
+
+#[test]
+fn set_b_start_values_give_set_b() {
+    let mut values = table().start_values();
+    for (name, v) in fmu::start_values_for(&Parameters::set_b()) {
+        values.set(table().index(name), v);
+    }
+    assert_eq!(fmu::parameters_from(&values), Parameters::set_b());
+    // The shipped JSON carries the same pairs.
+    let json = fmu::set_b_json();
+    assert!(json.contains("\"gear.teeth\": 38") && json.contains("\"module\": 0.003") && json.contains("\"pinion.grade\": 7"));
+}
+
+#[test]
+fn table_ranges_lie_inside_the_library_checks() {
+    // Each bound of the table, the rest at set A: the library's scalar checks must accept it.
+    // Exceptions are the bounds that depend on another parameter, checked where both are known.
+    let cross = ["fault.tooth", "dedendum_coefficient", "addendum_coefficient"];
+    for p in variables::parameters() {
+        if cross.contains(&p.name) {
+            continue;
+        }
+        for bound in [p.min, p.max] {
+            let mut q = Parameters::set_a();
+            match &p.kind {
+                variables::ParamKind::Real(_, set) => set(&mut q, bound),
+                variables::ParamKind::Integer(_, set) => set(&mut q, bound as i32),
+                _ => continue,
+            }
+            if let Err(e) = check_ranges(&q) {
+                panic!("{} = {bound} is inside the FMU's range but the library refuses it: {e}", p.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_bad_combination_is_reported_by_the_model_with_the_variable_name() {
+    let mut values = table().start_values();
+    values.set(table().index("pinion.teeth"), Value::Integer(12));
+    let e = GearDynFmu::build(&values).err().unwrap();
+    assert!(e.starts_with("pinion.teeth = 12") && e.contains("allowed"), "{e}");
+    let mut values = table().start_values();
+    values.set(table().index("fault.diameter"), Value::Real(9e-3));
+    assert!(GearDynFmu::build(&values).err().unwrap().starts_with("fault.diameter = 0.009"));
+}
+
+#[test]
+fn guid_follows_the_interface() {
+    let info = GearDynFmu::info();
+    let vars = table().vars;
+    let g = interface_guid(info, vars);
+    assert_eq!(g, interface_guid(info, vars));
+    assert!(fmu::model_description().contains(&format!("guid=\"{g}\"")));
+    let mut changed: Vec<_> = vars.to_vec();
+    changed[5].vr += 1000;
+    assert_ne!(g, interface_guid(info, &changed));
+    let mut renamed: Vec<_> = vars.to_vec();
+    renamed[0].name = "motor.velocity";
+    assert_ne!(g, interface_guid(info, &renamed));
+    let mut described: Vec<_> = vars.to_vec();
+    described[0].description = "another text";
+    assert_eq!(g, interface_guid(info, &described), "descriptions are not interface");
+}
+
+#[test]
+fn every_real_has_an_si_unit_declared_in_unit_definitions() {
+    let units: HashSet<_> = variables::UNITS.iter().map(|u| u.name).collect();
+    for v in table().vars {
+        if let Some(u) = v.unit {
+            assert!(units.contains(u), "{}: unit {u} not declared", v.name);
+        }
+        if let Some(d) = v.display_unit {
+            let unit = variables::UNITS.iter().find(|u| Some(u.name) == v.unit).unwrap();
+            assert!(unit.display.iter().any(|(n, _)| *n == d), "{}: display unit {d} not of {:?}", v.name, v.unit);
+        }
+    }
+    // Display factors are right: 1 rad/s = 60/(2 pi) rpm, 1 rad = 180/pi deg.
+    let f = |u: &str, d: &str| variables::UNITS.iter().find(|x| x.name == u).unwrap().display.iter().find(|x| x.0 == d).unwrap().1;
+    assert!((f("rad/s", "rpm") - 60.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
+    assert!((f("rad", "deg") - 180.0 / std::f64::consts::PI).abs() < 1e-12);
+}
+
+#[test]
+fn outputs_published_after_build_are_the_library_outputs() {
+    let values = table().start_values();
+    let m = GearDynFmu::build(&values).unwrap();
+    let mut v: Values = values.clone();
+    m.publish(&mut v);
+    let sim = geardyn::model::Simulation::new(Parameters::set_a()).unwrap();
+    assert_eq!(v.real(table().index("mesh.force")), sim.outputs().mesh_force);
+    assert_eq!(v.real(table().index("contact_ratio")), sim.geometry().contact_ratio);
+    assert_eq!(v.real(table().index("gear.f_Ha")), 28e-6);
+}
