@@ -322,40 +322,36 @@ fn get_values<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], 
     Ok(idx)
 }
 
-pub fn get_real<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
-    match get_values(inst, "fmi2GetReal", vrs, &[VarType::Real]) {
+/// Copy the values of `vrs` into `out`, each converted by `read`.
+fn get_into<M: CoSimulation, T>(
+    inst: &mut Instance<M>,
+    func: &str,
+    vrs: &[u32],
+    want: &[VarType],
+    out: &mut [T],
+    read: impl Fn(&Values, usize) -> T,
+) -> fmi2Status {
+    match get_values(inst, func, vrs, want) {
         Ok(idx) => {
             for (o, i) in out.iter_mut().zip(idx) {
-                *o = inst.values.real(i);
+                *o = read(&inst.values, i);
             }
             OK
         }
         Err(s) => s,
     }
+}
+
+pub fn get_real<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+    get_into(inst, "fmi2GetReal", vrs, &[VarType::Real], out, Values::real)
 }
 
 pub fn get_integer<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [i32]) -> fmi2Status {
-    match get_values(inst, "fmi2GetInteger", vrs, &[VarType::Integer, VarType::Enumeration("")]) {
-        Ok(idx) => {
-            for (o, i) in out.iter_mut().zip(idx) {
-                *o = inst.values.integer(i);
-            }
-            OK
-        }
-        Err(s) => s,
-    }
+    get_into(inst, "fmi2GetInteger", vrs, &[VarType::Integer, VarType::Enumeration("")], out, Values::integer)
 }
 
 pub fn get_boolean<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [fmi2Boolean]) -> fmi2Status {
-    match get_values(inst, "fmi2GetBoolean", vrs, &[VarType::Boolean]) {
-        Ok(idx) => {
-            for (o, i) in out.iter_mut().zip(idx) {
-                *o = inst.values.boolean(i) as fmi2Boolean;
-            }
-            OK
-        }
-        Err(s) => s,
-    }
+    get_into(inst, "fmi2GetBoolean", vrs, &[VarType::Boolean], out, |v, i| v.boolean(i) as fmi2Boolean)
 }
 
 pub fn get_string<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [fmi2String]) -> fmi2Status {

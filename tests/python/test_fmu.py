@@ -208,3 +208,19 @@ def test_fmu_matches_itself_bit_for_bit_across_runs(fmu_path):
     runs = [simulate_fmu(fmu_path, stop_time=0.05, output=["vibration.acceleration_y", "mesh.contact_angle"]) for _ in range(2)]
     assert np.array_equal(runs[0]["vibration.acceleration_y"], runs[1]["vibration.acceleration_y"])
     assert np.array_equal(runs[0]["mesh.contact_angle"], runs[1]["mesh.contact_angle"])
+
+
+def test_reset_restores_every_start_value(md, unzipdir):
+    fresh = initialised(md, unzipdir, "fresh", seed=0, fault=0.0)
+    expected, _ = run_steps(fresh, md, 0.0, 200)
+    s = initialised(md, unzipdir, "changed", seed=5, fault=3e-3)
+    s.setReal([vr(md, "brake.torque")], [25.0])
+    run_steps(s, md, 0.0, 100)
+    s.reset()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    assert s.getReal([vr(md, "fault.diameter"), vr(md, "brake.torque")]) == [0.0, 10.0]
+    assert s.getInteger([vr(md, "seed")]) == [0]
+    again, _ = run_steps(s, md, 0.0, 200)
+    assert np.array_equal(expected, again)
