@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{6e78add0-a22e-3d7d-d957-1f7d613e0d9c}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ba902c4e-3944-66bc-ca8c-1619c334a1a9}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -240,158 +240,200 @@
       <Real unit="s" displayUnit="us" min="1e-9" max="0.001" start="2.5e-6"/>
     </ScalarVariable>
     <!-- 44 -->
+    <ScalarVariable name="sa.settle_time" valueReference="90" description="settling time before the online synchronous average starts" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10000.0" start="0.3"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="sa.points_per_revolution" valueReference="91" description="points per gear revolution of the online synchronous average" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="16" max="65536" start="1024"/>
+    </ScalarVariable>
+    <!-- 46 -->
     <ScalarVariable name="contact_ratio" valueReference="100" description="contact ratio eps = L / p_b" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 47 -->
     <ScalarVariable name="mesh.mean_stiffness" valueReference="101" description="mean mesh stiffness over a base pitch" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 48 -->
     <ScalarVariable name="mesh.frequency" valueReference="102" description="mesh frequency at the start motor speed" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="Hz"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 49 -->
     <ScalarVariable name="pinion.f_Ha" valueReference="103" description="nominal profile slope deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 50 -->
     <ScalarVariable name="pinion.f_f" valueReference="104" description="nominal profile form deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 51 -->
     <ScalarVariable name="pinion.Err" valueReference="105" description="nominal irregularity (standard deviation) of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 52 -->
     <ScalarVariable name="gear.f_Ha" valueReference="106" description="nominal profile slope deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 53 -->
     <ScalarVariable name="gear.f_f" valueReference="107" description="nominal profile form deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 54 -->
     <ScalarVariable name="gear.Err" valueReference="108" description="nominal irregularity (standard deviation) of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 55 -->
     <ScalarVariable name="pinion.bearing_force_x" valueReference="200" description="spring force the pinion bearing takes, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 56 -->
     <ScalarVariable name="pinion.bearing_force_y" valueReference="201" description="spring force the pinion bearing takes, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 57 -->
     <ScalarVariable name="pinion.bearing_force_z" valueReference="202" description="spring force the pinion bearing takes, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 58 -->
     <ScalarVariable name="gear.bearing_force_x" valueReference="203" description="spring force the gear bearing takes, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 59 -->
     <ScalarVariable name="gear.bearing_force_y" valueReference="204" description="spring force the gear bearing takes, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 60 -->
     <ScalarVariable name="gear.bearing_force_z" valueReference="205" description="spring force the gear bearing takes, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 61 -->
     <ScalarVariable name="pinion.acceleration_x" valueReference="206" description="pinion acceleration, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 62 -->
     <ScalarVariable name="pinion.acceleration_y" valueReference="207" description="pinion acceleration, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 63 -->
     <ScalarVariable name="pinion.acceleration_z" valueReference="208" description="pinion acceleration, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 64 -->
     <ScalarVariable name="gear.acceleration_x" valueReference="209" description="gear acceleration, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 65 -->
     <ScalarVariable name="gear.acceleration_y" valueReference="210" description="gear acceleration, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 66 -->
     <ScalarVariable name="gear.acceleration_z" valueReference="211" description="gear acceleration, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 67 -->
     <ScalarVariable name="vibration.acceleration_x" valueReference="212" description="sum of both gears' accelerations, x (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 68 -->
     <ScalarVariable name="vibration.acceleration_y" valueReference="213" description="sum of both gears' accelerations, y (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 69 -->
     <ScalarVariable name="vibration.acceleration_z" valueReference="214" description="sum of both gears' accelerations, z (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 70 -->
     <ScalarVariable name="mesh.contact_angle" valueReference="215" description="angle of the resultant mesh force to the pitch-circle tangent" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 71 -->
     <ScalarVariable name="mesh.force" valueReference="216" description="sum of the pair forces (drive flank positive)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 72 -->
     <ScalarVariable name="mesh.stiffness" valueReference="217" description="stiffness of the pairs in contact now" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 73 -->
     <ScalarVariable name="mesh.transmission_error" valueReference="218" description="dynamic transmission error r_bp phi_p - r_bg phi_g" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 74 -->
     <ScalarVariable name="mesh.pairs_in_contact" valueReference="219" description="number of tooth pairs touching" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 75 -->
     <ScalarVariable name="mesh.in_contact" valueReference="220" description="any tooth pair touching" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 76 -->
     <ScalarVariable name="fault.displacement_error" valueReference="221" description="displacement error of the faulty pair now (0 out of mesh)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 77 -->
     <ScalarVariable name="pinion.angle" valueReference="222" description="accumulated pinion angle" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 78 -->
     <ScalarVariable name="pinion.speed" valueReference="223" description="pinion speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 77 -->
+    <!-- 79 -->
     <ScalarVariable name="gear.angle" valueReference="224" description="accumulated gear angle" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 78 -->
+    <!-- 80 -->
     <ScalarVariable name="gear.speed" valueReference="225" description="gear speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 79 -->
+    <!-- 81 -->
     <ScalarVariable name="brake.speed" valueReference="226" description="brake speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 80 -->
+    <!-- 82 -->
     <ScalarVariable name="motor.torque" valueReference="227" description="torque the motor delivers to the input shaft" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 83 -->
+    <ScalarVariable name="sa.revolutions" valueReference="230" description="whole gear revolutions in the online synchronous average" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 84 -->
+    <ScalarVariable name="sa.rms" valueReference="231" description="RMS of the synchronous average of vibration.acceleration_y (gear revolution)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 85 -->
+    <ScalarVariable name="sa.kurtosis" valueReference="232" description="kurtosis of the synchronous average" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 86 -->
+    <ScalarVariable name="sa.crest_factor" valueReference="233" description="crest factor of the synchronous average" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 87 -->
+    <ScalarVariable name="sa.fm0" valueReference="234" description="FM0: peak-to-peak over the sum of mesh-harmonic amplitudes" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 88 -->
+    <ScalarVariable name="sa.fm4" valueReference="235" description="FM4: kurtosis of the difference signal" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 89 -->
+    <ScalarVariable name="sa.m6a" valueReference="236" description="M6A: sixth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 90 -->
+    <ScalarVariable name="sa.m8a" valueReference="237" description="M8A: eighth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 91 -->
+    <ScalarVariable name="sa.energy_ratio" valueReference="238" description="energy ratio: RMS of the difference over RMS of the regular signal" causality="output" variability="continuous" initial="calculated">
+      <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="57"/>
@@ -418,10 +460,19 @@
       <Unknown index="78"/>
       <Unknown index="79"/>
       <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
@@ -457,6 +508,17 @@
       <Unknown index="78"/>
       <Unknown index="79"/>
       <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

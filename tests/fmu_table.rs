@@ -35,8 +35,9 @@ fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
         "mesh.pairs_in_contact", "mesh.in_contact", "motor.torque", "brake.speed", "fault.displacement_error"] {
         assert!(names.contains(n), "{n} missing");
     }
-    // MODEL §8: 2 inputs; 12 + 14 + 9 + 6 parameters; 9 calculated parameters; 28 outputs.
-    assert_eq!(vars.len(), 2 + 41 + 9 + 28);
+    // MODEL §8: 2 inputs; 12 + 14 + 9 + 6 parameters; 9 calculated parameters; 28 outputs;
+    // MODEL §9: 2 parameters and 9 outputs of the online synchronous average.
+    assert_eq!(vars.len(), 2 + 41 + 2 + 9 + 28 + 9);
 }
 
 #[test]

@@ -3,35 +3,50 @@
 
 use std::f64::consts::PI;
 
+pub mod indicators;
+pub mod online;
+
+pub use indicators::{indicators, Indicators};
+pub use online::OnlineSynchronousAverage;
+
+/// Grid angle of point `p` of revolution `r` after revolution index `first` (N points).
+#[inline]
+pub fn grid_angle(first: i64, r: usize, p: usize, points: usize) -> f64 {
+    2.0 * PI * ((first + r as i64) as f64 + p as f64 / points as f64)
+}
+
 /// Synchronous average of `values` sampled with a monotonically increasing shaft `angle` (rad):
-/// each whole revolution from the first one starting at or after `start_angle` is resampled at
-/// `points` equally spaced angles by linear interpolation, and the revolutions are averaged.
-/// Returns the average and the number of revolutions in it (None if not one whole revolution).
+/// from the first whole revolution starting at or after `start_angle`, every revolution whose
+/// `points` equally spaced grid angles all lie within the samples is resampled by linear
+/// interpolation, and the revolutions are averaged. Returns the average and the number of
+/// revolutions (None if not one). `OnlineSynchronousAverage` gives the same numbers sample by sample.
 pub fn synchronous_average(angle: &[f64], values: &[f64], points: usize, start_angle: f64) -> Option<(Vec<f64>, usize)> {
     assert_eq!(angle.len(), values.len());
     if angle.len() < 2 || points == 0 {
         return None;
     }
     let first = (start_angle.max(angle[0]) / (2.0 * PI)).ceil() as i64;
-    let last = (angle[angle.len() - 1] / (2.0 * PI)).floor() as i64; // revolutions end at or before
-    let revolutions = (last - first).max(0) as usize;
-    if revolutions == 0 {
-        return None;
-    }
+    let last_angle = angle[angle.len() - 1];
     let mut sum = vec![0.0; points];
+    let mut current = vec![0.0; points];
+    let mut revolutions = 0;
     let mut j = 0usize;
-    for r in 0..revolutions {
-        for (p, s) in sum.iter_mut().enumerate() {
-            let target = 2.0 * PI * ((first + r as i64) as f64 + p as f64 / points as f64);
+    while grid_angle(first, revolutions, points - 1, points) <= last_angle {
+        for (p, c) in current.iter_mut().enumerate() {
+            let target = grid_angle(first, revolutions, p, points);
             while j + 2 < angle.len() && angle[j + 1] < target {
                 j += 1;
             }
             let (a0, a1) = (angle[j], angle[j + 1]);
-            let f = if a1 > a0 { (target - a0) / (a1 - a0) } else { 0.0 };
-            *s += values[j] + (values[j + 1] - values[j]) * f;
+            let f = (target - a0) / (a1 - a0);
+            *c = values[j] + (values[j + 1] - values[j]) * f;
         }
+        for (s, c) in sum.iter_mut().zip(&current) {
+            *s += *c;
+        }
+        revolutions += 1;
     }
-    Some((sum.into_iter().map(|s| s / revolutions as f64).collect(), revolutions))
+    (revolutions > 0).then(|| (sum.into_iter().map(|s| s / revolutions as f64).collect(), revolutions))
 }
 
 /// Root mean square.

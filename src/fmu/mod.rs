@@ -5,12 +5,27 @@ pub mod variables;
 
 use std::sync::OnceLock;
 
+use serde::{Deserialize, Serialize};
+
+use crate::diagnostics::{indicators, Indicators, OnlineSynchronousAverage};
 use crate::fmi2::{CoSimulation, ModelInfo, Value, Values, VariableTable};
 use crate::model::{ContactModel, Inputs, Parameters, Simulation, State};
 use variables::{ParamKind, ReadKind};
 
 pub struct GearDynFmu {
     sim: Simulation,
+    /// Online synchronous average of vibration.acceleration_y over the gear revolution, sampled
+    /// at every internal step (MODEL §9), and its indicators at its last whole revolution.
+    sa: OnlineSynchronousAverage,
+    indicators: Indicators,
+}
+
+/// The FMU's evolving state by value: the model's and the online average's.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot {
+    sim: State,
+    sa: OnlineSynchronousAverage,
+    indicators: Indicators,
 }
 
 struct Indices {
@@ -18,6 +33,8 @@ struct Indices {
     readings: Vec<(usize, variables::Reading)>,
     motor_speed: usize,
     brake_torque: usize,
+    sa_settle: usize,
+    sa_points: usize,
 }
 
 fn indices() -> &'static Indices {
@@ -33,6 +50,8 @@ fn indices() -> &'static Indices {
                 .collect(),
             motor_speed: t.index("motor.speed"),
             brake_torque: t.index("brake.torque"),
+            sa_settle: t.index(variables::SA_SETTLE_TIME.0),
+            sa_points: t.index(variables::SA_POINTS.0),
         }
     })
 }
@@ -98,7 +117,7 @@ pub fn set_b_json() -> String {
 }
 
 impl CoSimulation for GearDynFmu {
-    type Snapshot = State;
+    type Snapshot = Snapshot;
 
     fn info() -> &'static ModelInfo {
         &variables::INFO
@@ -111,7 +130,9 @@ impl CoSimulation for GearDynFmu {
 
     fn build(values: &Values) -> Result<Self, String> {
         let sim = Simulation::with_inputs(parameters_from(values), inputs_from(values)).map_err(|e| e.to_string())?;
-        Ok(GearDynFmu { sim })
+        let ix = indices();
+        let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
+        Ok(GearDynFmu { sim, sa, indicators: Indicators::default() })
     }
 
     fn publish(&self, values: &mut Values) {
@@ -122,21 +143,34 @@ impl CoSimulation for GearDynFmu {
                 ReadKind::Integer(f) => Value::Integer(f(&o)),
                 ReadKind::Boolean(f) => Value::Boolean(f(&o)),
                 ReadKind::Calculated(f) => Value::Real(f(&self.sim)),
+                ReadKind::Sa(f) => Value::Real(f(&self.indicators)),
+                ReadKind::SaRevolutions => Value::Integer(self.sa.revolutions() as i32),
             };
             values.set(*i, v);
         }
     }
 
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), String> {
-        self.sim.advance(h, inputs_from(values)).map_err(|e| e.to_string())
+        let before = self.sa.revolutions();
+        let sa = &mut self.sa;
+        self.sim.advance_observed(h, inputs_from(values), |t, angle, acc| sa.push(t, angle, acc)).map_err(|e| e.to_string())?;
+        // Indicators change only with a new whole revolution: computed once per revolution.
+        if self.sa.revolutions() != before {
+            if let Some(avg) = self.sa.average() {
+                self.indicators = indicators(&avg, self.sim.parameters().gear.teeth as usize);
+            }
+        }
+        Ok(())
     }
 
-    fn snapshot(&self) -> State {
-        self.sim.state().clone()
+    fn snapshot(&self) -> Snapshot {
+        Snapshot { sim: self.sim.state().clone(), sa: self.sa.clone(), indicators: self.indicators }
     }
 
-    fn restore(&mut self, s: &State) {
-        self.sim.set_state(s.clone());
+    fn restore(&mut self, s: &Snapshot) {
+        self.sim.set_state(s.sim.clone());
+        self.sa = s.sa.clone();
+        self.indicators = s.indicators;
     }
 }
 

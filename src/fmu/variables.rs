@@ -2,6 +2,7 @@
 //! modelDescription.xml, the start values and the get/set mapping. Start values are taken from
 //! `Parameters::set_a()` and `Inputs::default()`, so the FMU's defaults are the library's.
 
+use crate::diagnostics::Indicators;
 use crate::fmi2::{Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
 use crate::model::simulation::Outputs;
 use crate::model::{ContactModel, Inputs, Parameters, Simulation};
@@ -40,7 +41,14 @@ pub enum ReadKind {
     Integer(fn(&Outputs) -> i32),
     Boolean(fn(&Outputs) -> bool),
     Calculated(fn(&Simulation) -> f64),
+    /// An indicator of the online synchronous average (MODEL §9).
+    Sa(fn(&Indicators) -> f64),
+    SaRevolutions,
 }
+
+/// Parameters of the online synchronous average (MODEL §9): FMU-side, not physics.
+pub const SA_SETTLE_TIME: (&str, u32, f64) = ("sa.settle_time", 90, 0.3);
+pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
 
 pub const CONTACT_MODELS: &[(&str, i32, &str)] = &[
     ("unilateral", 1, "drive-flank contact, clearance 2b, back-flank contact (the paper)"),
@@ -159,6 +167,12 @@ macro_rules! out {
     };
 }
 
+macro_rules! sa {
+    ($name:expr, $vr:expr, $unit:expr, $desc:expr, |$i:ident| $e:expr) => {
+        Reading { name: $name, vr: $vr, kind: ReadKind::Sa(|$i: &Indicators| $e), unit: $unit, display: None, description: $desc }
+    };
+}
+
 macro_rules! calc {
     ($name:expr, $vr:expr, $unit:expr, $disp:expr, $desc:expr, |$s:ident| $e:expr) => {
         Reading { name: $name, vr: $vr, kind: ReadKind::Calculated(|$s: &Simulation| $e), unit: $unit, display: $disp, description: $desc }
@@ -214,6 +228,15 @@ pub fn outputs() -> Vec<Reading> {
         out!("gear.speed", 225, Some("rad/s"), Some("rpm"), "gear speed", |o| o.gear_speed),
         out!("brake.speed", 226, Some("rad/s"), Some("rpm"), "brake speed", |o| o.brake_speed),
         out!("motor.torque", 227, Some("N.m"), None, "torque the motor delivers to the input shaft", |o| o.motor_torque),
+        Reading { name: "sa.revolutions", vr: 230, kind: ReadKind::SaRevolutions, unit: None, display: None, description: "whole gear revolutions in the online synchronous average" },
+        sa!("sa.rms", 231, ACC, "RMS of the synchronous average of vibration.acceleration_y (gear revolution)", |i| i.rms),
+        sa!("sa.kurtosis", 232, None, "kurtosis of the synchronous average", |i| i.kurtosis),
+        sa!("sa.crest_factor", 233, None, "crest factor of the synchronous average", |i| i.crest_factor),
+        sa!("sa.fm0", 234, None, "FM0: peak-to-peak over the sum of mesh-harmonic amplitudes", |i| i.fm0),
+        sa!("sa.fm4", 235, None, "FM4: kurtosis of the difference signal", |i| i.fm4),
+        sa!("sa.m6a", 236, None, "M6A: sixth normalised moment of the difference signal", |i| i.m6a),
+        sa!("sa.m8a", 237, None, "M8A: eighth normalised moment of the difference signal", |i| i.m8a),
+        sa!("sa.energy_ratio", 238, None, "energy ratio: RMS of the difference over RMS of the regular signal", |i| i.energy_ratio),
     ]
 }
 
@@ -304,10 +327,36 @@ pub fn rows() -> Vec<Variable> {
             description: p.description,
         });
     }
+    v.push(Variable {
+        name: SA_SETTLE_TIME.0,
+        vr: SA_SETTLE_TIME.1,
+        ty: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: Start::Real(SA_SETTLE_TIME.2),
+        unit: Some("s"),
+        display_unit: None,
+        min: Some(0.0),
+        max: Some(1e4),
+        description: "settling time before the online synchronous average starts",
+    });
+    v.push(Variable {
+        name: SA_POINTS.0,
+        vr: SA_POINTS.1,
+        ty: VarType::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: Start::Integer(SA_POINTS.2),
+        unit: None,
+        display_unit: None,
+        min: Some(16.0),
+        max: Some(65536.0),
+        description: "points per gear revolution of the online synchronous average",
+    });
     for (r, causality) in calculated().into_iter().map(|r| (r, Causality::CalculatedParameter)).chain(outputs().into_iter().map(|r| (r, Causality::Output))) {
         let ty = match r.kind {
-            ReadKind::Real(_) | ReadKind::Calculated(_) => VarType::Real,
-            ReadKind::Integer(_) => VarType::Integer,
+            ReadKind::Real(_) | ReadKind::Calculated(_) | ReadKind::Sa(_) => VarType::Real,
+            ReadKind::Integer(_) | ReadKind::SaRevolutions => VarType::Integer,
             ReadKind::Boolean(_) => VarType::Boolean,
         };
         let variability = match (causality, ty) {

@@ -343,6 +343,12 @@ impl Simulation {
     /// speed acts at the start of the interval as a step of the prescribed motor: the bodies keep
     /// their absolute velocities, so the deviation velocities jump (the exact impulse response).
     pub fn advance(&mut self, dt: f64, inputs: Inputs) -> Result<(), SimError> {
+        self.advance_observed(dt, inputs, |_, _, _| {})
+    }
+
+    /// `advance`, calling `observe(time, gear angle, vibration.acceleration_y)` after every
+    /// internal step: the sampling an online synchronous average needs (MODEL §9).
+    pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, mut observe: impl FnMut(f64, f64, f64)) -> Result<(), SimError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::BadArgument { name: "communication step", value: dt, allowed: "> 0" });
         }
@@ -358,13 +364,24 @@ impl Simulation {
             }
         }
         self.state.inputs = inputs;
-        let n = ((dt / self.params.solver_step) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
-        let h = dt / n as f64;
+        // Importers compute communication steps as differences of absolute times, a few ulps off
+        // a multiple of the solver step: within 1e-6 of a step that is the multiple, stepped with
+        // solver.step itself, so the trajectory does not depend on the importer's time arithmetic.
+        // Otherwise the interval is split into equal steps no longer than solver.step.
+        let ratio = dt / self.params.solver_step;
+        let (n, h) = if ratio.round() >= 1.0 && (ratio - ratio.round()).abs() <= 1e-6 {
+            (ratio.round() as u64, self.params.solver_step)
+        } else {
+            let n = ratio.ceil().max(1.0) as u64;
+            (n, dt / n as f64)
+        };
         self.coefficients(h);
         let t0 = self.state.time;
         for k in 1..=n {
             self.step(h);
-            self.state.time = t0 + dt * (k as f64 / n as f64);
+            self.state.time = if k == n { t0 + dt } else { t0 + dt * (k as f64 / n as f64) };
+            let (angle, acc_y) = self.sensor();
+            observe(self.state.time, angle, acc_y);
         }
         self.state.time = t0 + dt;
         let ok = self.state.eta.iter().chain(&self.state.eta_dot).all(|x| x.is_finite());
@@ -591,16 +608,29 @@ impl Simulation {
         self.rows[d].iter().zip(modal).map(|(r, m)| r * m).sum()
     }
 
-    pub fn outputs(&self) -> Outputs {
+    /// Modal accelerations from the equations of motion at the current state and mesh force.
+    fn modal_acceleration(&self) -> [f64; NDOF] {
         let st = &self.state;
-        let na = self.modes.len();
         let zeta = self.system.damping_ratio;
         let tb = st.inputs.brake_torque;
         let mut acc = [0.0; NDOF];
-        for a in 0..na {
+        for a in 0..self.modes.len() {
             let w = self.system.omega[self.modes[a]];
             acc[a] = self.b_brake[a] * tb + st.mesh_modal[a] - 2.0 * zeta * w * st.eta_dot[a] - w * w * st.eta[a];
         }
+        acc
+    }
+
+    /// Gear angle and vibration.acceleration_y, computed exactly as `outputs` computes them.
+    pub fn sensor(&self) -> (f64, f64) {
+        let acc = self.modal_acceleration();
+        let angle = self.state.motor_angle * self.ratio + self.dof(GEAR_ROT, &self.state.eta);
+        (angle, self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc))
+    }
+
+    pub fn outputs(&self) -> Outputs {
+        let st = &self.state;
+        let acc = self.modal_acceleration();
         let q = |d| self.dof(d, &st.eta);
         let v = |d| self.dof(d, &st.eta_dot);
         let a = |d| self.dof(d, &acc);

@@ -1,0 +1,129 @@
+//! Condition indicators of a synchronous average (MODEL §9, FORMULAS F), on a plain waveform of
+//! one shaft revolution whose gear has `mesh_order` teeth.
+//!
+//! Signals, by removing spectral orders of the SA (and their mirrors):
+//! - residual r: without shaft orders 1..=7 and the mesh harmonics;
+//! - difference d: also without two sidebands on each side of every mesh harmonic;
+//! - regular: only shaft orders 1..=7, mesh harmonics and their first sidebands.
+
+use rustfft::num_complex::Complex;
+use rustfft::FftPlanner;
+use serde::{Deserialize, Serialize};
+
+use super::{crest_factor, kurtosis, normalised_moment, rms};
+
+pub const SHAFT_ORDERS: usize = 7;
+pub const DIFFERENCE_SIDEBANDS: usize = 2;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Indicators {
+    pub rms: f64,
+    pub kurtosis: f64,
+    pub crest_factor: f64,
+    pub fm0: f64,
+    pub fm4: f64,
+    pub m6a: f64,
+    pub m8a: f64,
+    pub energy_ratio: f64,
+}
+
+/// Which orders a filtered signal keeps.
+#[derive(Clone, Copy)]
+enum Keep {
+    /// Everything but DC, shaft orders, mesh harmonics and `sidebands` around each harmonic.
+    Without { sidebands: usize },
+    /// Only shaft orders, mesh harmonics and their first sidebands.
+    Regular,
+}
+
+fn spectrum(x: &[f64]) -> Vec<Complex<f64>> {
+    let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v, 0.0)).collect();
+    FftPlanner::new().plan_fft_forward(x.len()).process(&mut buf);
+    buf
+}
+
+fn is_mesh_related(k: usize, mesh_order: usize, sidebands: usize) -> bool {
+    if mesh_order == 0 {
+        return false;
+    }
+    let h = (k + mesh_order / 2) / mesh_order; // nearest harmonic
+    h >= 1 && k.abs_diff(h * mesh_order) <= sidebands
+}
+
+fn filtered(spec: &[Complex<f64>], mesh_order: usize, keep: Keep) -> Vec<f64> {
+    let n = spec.len();
+    let mut s = spec.to_vec();
+    for k in 0..=n / 2 {
+        let shaft = (1..=SHAFT_ORDERS).contains(&k);
+        let kept = match keep {
+            Keep::Without { sidebands } => k != 0 && !shaft && !is_mesh_related(k, mesh_order, sidebands),
+            Keep::Regular => shaft || is_mesh_related(k, mesh_order, 1),
+        };
+        if !kept {
+            s[k] = Complex::new(0.0, 0.0);
+            if k != 0 && k != n - k {
+                s[n - k] = Complex::new(0.0, 0.0);
+            }
+        }
+    }
+    FftPlanner::new().plan_fft_inverse(n).process(&mut s);
+    s.iter().map(|c| c.re / n as f64).collect()
+}
+
+/// Residual signal: without shaft orders 1..=7 and the mesh harmonics.
+pub fn residual(x: &[f64], mesh_order: usize) -> Vec<f64> {
+    filtered(&spectrum(x), mesh_order, Keep::Without { sidebands: 0 })
+}
+
+/// Difference signal: also without two sidebands around every mesh harmonic.
+pub fn difference(x: &[f64], mesh_order: usize) -> Vec<f64> {
+    filtered(&spectrum(x), mesh_order, Keep::Without { sidebands: DIFFERENCE_SIDEBANDS })
+}
+
+/// Regular signal: shaft orders 1..=7, mesh harmonics and first sidebands.
+pub fn regular(x: &[f64], mesh_order: usize) -> Vec<f64> {
+    filtered(&spectrum(x), mesh_order, Keep::Regular)
+}
+
+/// FM0 = peak-to-peak / sum of the mesh harmonics' amplitudes (Stewart 1977).
+pub fn fm0(x: &[f64], mesh_order: usize) -> f64 {
+    let spec = spectrum(x);
+    let n = x.len();
+    let amplitude: f64 = (1..)
+        .map(|h| h * mesh_order)
+        .take_while(|&k| mesh_order > 0 && k <= n / 2)
+        .map(|k| spec[k].norm() * if 2 * k == n { 1.0 } else { 2.0 } / n as f64)
+        .sum();
+    let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    (hi - lo) / amplitude
+}
+
+/// All indicators of one SA.
+pub fn indicators(x: &[f64], mesh_order: usize) -> Indicators {
+    let d = difference(x, mesh_order);
+    Indicators {
+        rms: rms(x),
+        kurtosis: kurtosis(x),
+        crest_factor: crest_factor(x),
+        fm0: fm0(x, mesh_order),
+        fm4: kurtosis(&d),
+        m6a: normalised_moment(&d, 6),
+        m8a: normalised_moment(&d, 8),
+        energy_ratio: rms(&d) / rms(&regular(x, mesh_order)),
+    }
+}
+
+/// NA4 of the latest run against a run ensemble (Zakrajsek, Townsend & Decker 1993): the fourth
+/// moment of the current residual over the square of the residual variance averaged over the
+/// ensemble so far (the current run included).
+pub fn na4(residuals: &[Vec<f64>]) -> f64 {
+    let last = residuals.last().expect("at least one residual");
+    let n = last.len() as f64;
+    let central = |r: &[f64], k: i32| {
+        let m = r.iter().sum::<f64>() / r.len() as f64;
+        r.iter().map(|v| (v - m).powi(k)).sum::<f64>() / r.len() as f64
+    };
+    let mean_var = residuals.iter().map(|r| central(r, 2)).sum::<f64>() / residuals.len() as f64;
+    let _ = n;
+    central(last, 4) / (mean_var * mean_var)
+}

@@ -1,0 +1,91 @@
+//! The synchronous average computed online, sample by sample, in the angle domain (MODEL §9).
+//! It resamples exactly as `synchronous_average` does: the same grid angles, the same linear
+//! interpolation between the samples around each, the same summation order; so an online result
+//! equals the batch result of the same samples.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+use super::grid_angle;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OnlineSynchronousAverage {
+    points: usize,
+    settle_time: f64,
+    /// First revolution (index of the whole revolution of the angle) averaged; None before settling.
+    first: Option<i64>,
+    /// Next grid point: revolution (counted from `first`) and point within it.
+    rev: usize,
+    point: usize,
+    current: Vec<f64>,
+    sums: Vec<f64>,
+    revolutions: usize,
+    prev: Option<(f64, f64)>,
+}
+
+impl OnlineSynchronousAverage {
+    pub fn new(points: usize, settle_time: f64) -> Self {
+        OnlineSynchronousAverage {
+            points,
+            settle_time,
+            first: None,
+            rev: 0,
+            point: 0,
+            current: vec![0.0; points],
+            sums: vec![0.0; points],
+            revolutions: 0,
+            prev: None,
+        }
+    }
+
+    /// Take one sample of the signal at a time and shaft angle (angles increasing).
+    pub fn push(&mut self, time: f64, angle: f64, value: f64) {
+        if self.first.is_none() {
+            // The first sample at or after the settling time fixes the first whole revolution.
+            if time + 1e-12 * time.abs().max(1.0) >= self.settle_time {
+                self.first = Some((angle / (2.0 * PI)).ceil() as i64);
+            } else {
+                self.prev = Some((angle, value));
+                return;
+            }
+        }
+        let first = self.first.unwrap();
+        if let Some((a0, v0)) = self.prev {
+            if angle > a0 {
+                loop {
+                    let target = grid_angle(first, self.rev, self.point, self.points);
+                    if target > angle {
+                        break;
+                    }
+                    if target > a0 {
+                        let f = (target - a0) / (angle - a0);
+                        self.current[self.point] = v0 + (value - v0) * f;
+                    } else {
+                        // Before the first sample after settling: only reachable for the very
+                        // first grid point when the settling sample lies on it.
+                        self.current[self.point] = v0;
+                    }
+                    self.point += 1;
+                    if self.point == self.points {
+                        for (s, c) in self.sums.iter_mut().zip(&self.current) {
+                            *s += *c;
+                        }
+                        self.revolutions += 1;
+                        self.point = 0;
+                        self.rev += 1;
+                    }
+                }
+            }
+        }
+        self.prev = Some((angle, value));
+    }
+
+    pub fn revolutions(&self) -> usize {
+        self.revolutions
+    }
+
+    /// The average over the whole revolutions so far (None before the first).
+    pub fn average(&self) -> Option<Vec<f64>> {
+        (self.revolutions > 0).then(|| self.sums.iter().map(|s| s / self.revolutions as f64).collect())
+    }
+}

@@ -1,0 +1,132 @@
+//! MODEL §9 diagnostics on signals whose answers are known by hand.
+use geardyn::diagnostics::indicators::{difference, fm0, indicators, na4, regular, residual};
+use geardyn::diagnostics::*;
+use std::f64::consts::PI;
+
+const N: usize = 1024;
+
+fn wave(f: impl Fn(f64) -> f64) -> Vec<f64> {
+    (0..N).map(|i| f(2.0 * PI * i as f64 / N as f64)).collect()
+}
+
+/// Gaussian noise from a fixed LCG and Box–Muller: reproducible without another dependency.
+fn noise(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    let mut u = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    (0..n).map(|_| (-2.0 * u().ln()).sqrt() * (2.0 * PI * u()).cos()).collect()
+}
+
+#[test]
+fn sine_moments() {
+    let x = wave(|t| 3.0 * (5.0 * t).sin());
+    assert!((rms(&x) - 3.0 / 2f64.sqrt()).abs() < 1e-12);
+    assert!((kurtosis(&x) - 1.5).abs() < 1e-12);
+    assert!((crest_factor(&x) - 2f64.sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn one_impulse_raises_kurtosis_and_crest_as_computed_by_hand() {
+    // A zero-mean spike: +a at one point. Mean a/N; kurtosis ~ N for large N.
+    let mut x = vec![0.0; N];
+    x[100] = 1.0;
+    let m = 1.0 / N as f64;
+    let m2 = (1.0 - m).powi(2) + (N as f64 - 1.0) * m * m;
+    let m4 = (1.0 - m).powi(4) + (N as f64 - 1.0) * m.powi(4);
+    assert!((kurtosis(&x) - N as f64 * m4 / (m2 * m2)).abs() < 1e-9);
+    // Sine plus one impulse: kurtosis far above the sine's 1.5, crest factor up.
+    let mut y = wave(|t| (49.0 * t).sin());
+    y[300] += 10.0;
+    assert!(kurtosis(&y) > 20.0 && crest_factor(&y) > 8.0);
+}
+
+#[test]
+fn gaussian_noise_has_kurtosis_three() {
+    let x = noise(200_000, 1);
+    assert!((kurtosis(&x) - 3.0).abs() < 0.05, "{}", kurtosis(&x));
+    assert!((normalised_moment(&x, 6) - 15.0).abs() < 1.0); // E z^6 = 15
+}
+
+#[test]
+fn difference_signal_removes_shaft_orders_mesh_harmonics_and_two_sidebands() {
+    let m = 49;
+    let regular_part = wave(|t| 2.0 * t.sin() + 0.5 * (7.0 * t).cos() + (49.0 * t).sin() + 0.3 * (98.0 * t).cos() + 0.2 * (50.0 * t).sin() + 0.1 * (47.0 * t).sin());
+    let d = difference(&regular_part, m);
+    assert!(rms(&d) < 1e-12, "all of it is removed: {}", rms(&d));
+    // Order 20 is neither: it stays untouched.
+    let x = wave(|t| (49.0 * t).sin() + 0.25 * (20.0 * t).sin());
+    let d = difference(&x, m);
+    let expect = wave(|t| 0.25 * (20.0 * t).sin());
+    assert!(d.iter().zip(&expect).all(|(a, b)| (a - b).abs() < 1e-12));
+    // Order 52 = 49 + 3 survives the difference signal (two sidebands) but not... it is not regular.
+    let x = wave(|t| (52.0 * t).sin());
+    assert!((rms(&difference(&x, m)) - rms(&x)).abs() < 1e-12);
+    assert!(rms(&regular(&x, m)) < 1e-12);
+    // The residual keeps sidebands: 50 stays, 49 goes.
+    let x = wave(|t| (49.0 * t).sin() + (50.0 * t).sin());
+    let r = residual(&x, m);
+    assert!((rms(&r) - 1.0 / 2f64.sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn fm0_of_a_pure_mesh_tone_is_two() {
+    let x = wave(|t| 4.0 * (49.0 * t).sin());
+    assert!((fm0(&x, 49) - 2.0).abs() < 1e-9); // peak-to-peak 2A over amplitude A
+    let x = wave(|t| (49.0 * t).sin() + (98.0 * t).sin());
+    let p2p = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - x.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!((fm0(&x, 49) - p2p / 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn fm4_and_energy_ratio_flag_an_impulse_on_a_mesh_tone() {
+    let healthy = wave(|t| (49.0 * t).sin() + 0.3 * t.sin());
+    let mut faulty = healthy.clone();
+    faulty[500] += 3.0;
+    let (h, f) = (indicators(&healthy, 49), indicators(&faulty, 49));
+    assert!(f.fm4 > 50.0, "the difference signal of a spike is a spike: {}", f.fm4);
+    assert!(f.m6a > f.fm4 && f.m8a > f.m6a);
+    assert!(f.energy_ratio > 10.0 * h.energy_ratio.max(1e-9));
+    assert!(f.kurtosis > h.kurtosis);
+}
+
+#[test]
+fn na4_of_a_stationary_ensemble_is_about_three_and_grows_with_a_fault() {
+    let runs: Vec<Vec<f64>> = (0..5).map(|k| noise(N, 10 + k)).collect();
+    assert!((na4(&runs) - 3.0).abs() < 0.6, "{}", na4(&runs));
+    let mut with_fault = runs.clone();
+    let mut last = noise(N, 99);
+    last[10] += 25.0;
+    with_fault.push(last);
+    assert!(na4(&with_fault) > 2.0 * na4(&runs));
+}
+
+#[test]
+fn online_average_equals_the_batch_average_of_the_same_samples() {
+    // A shaft turning at a wobbling speed, sampled unevenly, with a signal locked to the angle.
+    let (mut t, mut a) = (0.0, 0.0);
+    let (mut times, mut angles, mut values) = (vec![], vec![], vec![]);
+    for i in 0..60_000 {
+        let dt = 1e-5 * (1.0 + 0.3 * ((i as f64) * 0.37).sin());
+        t += dt;
+        a += dt * 80.0 * (1.0 + 0.05 * (t * 30.0).sin());
+        times.push(t);
+        angles.push(a);
+        values.push((49.0 * a).sin() + 0.2 * (3.0 * a).cos() + if (a % (2.0 * PI)) < 0.01 { 1.0 } else { 0.0 });
+    }
+    let settle = 0.1;
+    let start = angles[times.iter().position(|&x| x >= settle).unwrap()];
+    let (batch, revs) = synchronous_average(&angles, &values, 512, start).unwrap();
+    let mut online = OnlineSynchronousAverage::new(512, settle);
+    for i in 0..times.len() {
+        online.push(times[i], angles[i], values[i]);
+    }
+    assert_eq!(online.revolutions(), revs);
+    assert!(revs >= 5, "{revs}");
+    assert_eq!(online.average().unwrap(), batch, "bit for bit");
+    // And the average recovers the angle-locked signal.
+    let k = 3; // point index
+    let expect = (49.0 * 2.0 * PI * k as f64 / 512.0).sin() + 0.2 * (3.0 * 2.0 * PI * k as f64 / 512.0).cos();
+    assert!((batch[k] - expect).abs() < 2e-3, "{} vs {expect}", batch[k]);
+}
