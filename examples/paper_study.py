@@ -1,0 +1,238 @@
+"""The paper's study through the FMU (MODEL §10, paper Table 4): which fault is detectable on
+gears of a given quality?
+
+Sets A (17/49, DIN 10) and B (17/38, DIN 7), healthy and F1..F5 (d = 1.5, 2.5, 3.0, 3.5, 4.0 mm),
+six seeds each. Each run lasts the settling time plus z_p gear revolutions; the FMU computes the
+synchronous average of vibration.acceleration_y online and reports its indicators (sa.*).
+
+Writes to the output folder (default out/paper_study):
+  runs.csv                 every run's indicators
+  figure_sa.png            the SA of every case, one seed (as the paper's Figure 12)
+  figure_rms_kurtosis.png  RMS against kurtosis over the seeds, per set (as Figure 14)
+  detectability.md/.csv    per set and indicator, the smallest fault whose values all lie outside
+                           the healthy values, beside the paper's findings
+  pod.png                  (with --seeds >= 20) probability of detection against fault diameter
+
+    .venv/bin/python examples/paper_study.py [--out DIR] [--seeds N] [--grades 7,10] [--scheduler ADDRESS]
+
+Runs go on Dask: a LocalCluster on this machine by default, or an existing cluster with
+--scheduler (its workers need fmpy and read the FMU from the same path).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "examples"))
+import geardyn_diagnostics as gd  # noqa: E402
+
+FMU = ROOT / "target" / "fmu" / "GearDyn.fmu"
+SET_B = ROOT / "target" / "fmu" / "GearDyn_setB.json"
+FAULTS = [("H", 0.0), ("F1", 1.5e-3), ("F2", 2.5e-3), ("F3", 3.0e-3), ("F4", 3.5e-3), ("F5", 4.0e-3)]
+SETS = {"A": {"teeth": (17, 49), "grade": 10, "label": "set A (low quality)"},
+        "B": {"teeth": (17, 38), "grade": 7, "label": "set B (high quality)"}}
+SETTLE = 0.3
+MOTOR = 2 * math.pi * 40
+INDICATORS = ["rms", "kurtosis", "crest_factor", "fm0", "fm4", "m6a", "m8a", "energy_ratio"]
+# What the paper found (§4.2): the smallest severity at which the fault shows.
+PAPER = {"A": {"simulation": "F2 (LQF1 masked)", "experiment": "F3"}, "B": {"simulation": "F1", "experiment": "F1"}}
+
+
+def start_values(gear_set, grade, diameter, seed, set_b=None):
+    values = {}
+    if gear_set == "B":
+        values.update(set_b if set_b is not None else json.loads(SET_B.read_text()))
+    values.update({"pinion.grade": grade, "gear.grade": grade, "fault.diameter": diameter, "seed": seed,
+                   "sa.settle_time": SETTLE})
+    return values
+
+
+def duration(gear_set):
+    zp, zg = SETS[gear_set]["teeth"]
+    revolution = 2 * math.pi / (MOTOR * zp / zg)
+    return SETTLE + (zp + 1.05) * revolution  # z_p whole revolutions after the first boundary
+
+
+def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None):
+    """One run: the FMU's online SA indicators at the end. Cheap: few communication steps."""
+    from fmpy import simulate_fmu
+
+    stop = duration(gear_set)
+    names = ["sa." + k for k in INDICATORS] + ["sa.revolutions"]
+    r = simulate_fmu(fmu, stop_time=stop, output_interval=stop / 20, start_values=start_values(gear_set, grade, diameter, seed, set_b),
+                     output=names)
+    row = {"set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
+           "revolutions": int(r["sa.revolutions"][-1])}
+    row.update({k: float(r["sa." + k][-1]) for k in INDICATORS})
+    return row
+
+
+def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None):
+    """The SA itself (for the figure), from vibration.acceleration_y sampled at 25 kHz."""
+    from fmpy import simulate_fmu
+
+    r = simulate_fmu(fmu, stop_time=duration(gear_set), output_interval=4e-5,
+                     start_values=start_values(gear_set, grade, diameter, seed, set_b),
+                     output=["gear.angle", "vibration.acceleration_y"])
+    i0 = gd.settle_index(r["time"], SETTLE)
+    sa, _ = gd.synchronous_average(r["gear.angle"], r["vibration.acceleration_y"], 1024, r["gear.angle"][i0])
+    return sa
+
+
+def detectable(rows, gear_set, grade, indicator):
+    """Smallest fault whose values all lie outside the range of the healthy values."""
+    def values(case):
+        return [r[indicator] for r in rows if r["set"] == gear_set and r["grade"] == grade and r["case"] == case]
+
+    healthy = values("H")
+    for case, _ in FAULTS[1:]:
+        v = values(case)
+        if v and (min(v) > max(healthy) or max(v) < min(healthy)):
+            return case
+    return "none"
+
+
+def write_outputs(rows, waves, grades_by_set, out, seeds):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "runs.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+
+    # Figure 12: SA of every case, one seed.
+    combos = [(s, g) for s in SETS for g in grades_by_set[s]]
+    fig, axes = plt.subplots(len(combos), len(FAULTS), figsize=(3 * len(FAULTS), 2.4 * len(combos)), sharex=True, squeeze=False)
+    for i, (s, g) in enumerate(combos):
+        lim = max(np.max(np.abs(waves[(s, g, c)])) for c, _ in FAULTS)
+        for j, (c, d) in enumerate(FAULTS):
+            sa = waves[(s, g, c)]
+            ax = axes[i, j]
+            ax.plot(np.arange(len(sa)) * 360 / len(sa), sa, lw=0.6)
+            ax.set_ylim(-1.05 * lim, 1.05 * lim)
+            ax.set_title(f"{s} DIN {g} {c}" + (f" ({d * 1e3:g} mm)" if d else ""), fontsize=9)
+            if j == 0:
+                ax.set_ylabel("SA of acc_y [m/s²]")
+            if i == len(combos) - 1:
+                ax.set_xlabel("gear angle [deg]")
+    fig.suptitle("Synchronous average over the gear revolution, seed 0 (cf. paper Figure 12)")
+    fig.tight_layout()
+    fig.savefig(out / "figure_sa.png", dpi=110)
+    plt.close(fig)
+
+    # Figure 14: RMS against kurtosis over the seeds.
+    fig, axes = plt.subplots(1, len(combos), figsize=(6 * len(combos), 4.5), squeeze=False)
+    colors = plt.cm.viridis(np.linspace(0, 0.95, len(FAULTS)))
+    for i, (s, g) in enumerate(combos):
+        ax = axes[0, i]
+        for (c, d), col in zip(FAULTS, colors):
+            sel = [r for r in rows if r["set"] == s and r["grade"] == g and r["case"] == c]
+            ax.scatter([r["kurtosis"] for r in sel], [r["rms"] for r in sel], color=col, s=18, label=c + (f" {d * 1e3:g} mm" if d else " healthy"))
+        ax.set_xscale("log")
+        ax.set_xlabel("kurtosis of SA")
+        ax.set_ylabel("RMS of SA [m/s²]")
+        ax.set_title(f"{SETS[s]['label']}, DIN {g}, {seeds} seeds (cf. Figure 14)")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "figure_rms_kurtosis.png", dpi=110)
+    plt.close(fig)
+
+    # Detectability table.
+    table = []
+    for s, g in combos:
+        for ind in INDICATORS:
+            row = {"set": s, "grade": g, "indicator": ind, "geardyn": detectable(rows, s, g, ind)}
+            if g == SETS[s]["grade"]:
+                row.update({"paper_simulation": PAPER[s]["simulation"], "paper_experiment": PAPER[s]["experiment"]})
+            else:
+                row.update({"paper_simulation": "", "paper_experiment": ""})
+            table.append(row)
+    with open(out / "detectability.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(table[0].keys()))
+        w.writeheader()
+        w.writerows(table)
+    lines = [f"Smallest fault whose {seeds} values all lie outside the {seeds} healthy values (GearDyn), "
+             "beside the paper's findings (§4.2: simulation masked LQF1; experiments showed HQ from F1, LQ from F3).", "",
+             "| set | DIN | indicator | GearDyn | paper, simulation | paper, experiment |", "|---|---|---|---|---|---|"]
+    for t in table:
+        lines.append(f"| {t['set']} | {t['grade']} | {t['indicator']} | {t['geardyn']} | {t['paper_simulation']} | {t['paper_experiment']} |")
+    md = "\n".join(lines) + "\n"
+    (out / "detectability.md").write_text(md)
+
+    # Probability of detection at a false-alarm rate fixed on the healthy runs (kurtosis).
+    if seeds >= 20:
+        far = 0.05
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for s, g in combos:
+            healthy = [r["kurtosis"] for r in rows if r["set"] == s and r["grade"] == g and r["case"] == "H"]
+            thr = float(np.quantile(healthy, 1 - far))
+            ds, pod = [], []
+            for c, d in FAULTS[1:]:
+                v = [r["kurtosis"] for r in rows if r["set"] == s and r["grade"] == g and r["case"] == c]
+                ds.append(d * 1e3)
+                pod.append(np.mean(np.array(v) > thr))
+            ax.plot(ds, pod, "o-", label=f"set {s}, DIN {g}")
+        ax.set_xlabel("fault diameter [mm]")
+        ax.set_ylabel(f"probability of detection (kurtosis, {far:.0%} false alarms)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out / "pod.png", dpi=110)
+        plt.close(fig)
+    return md
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default=str(ROOT / "out" / "paper_study"))
+    ap.add_argument("--seeds", type=int, default=6, help="gear pairs per case (paper: 6)")
+    ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
+    ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
+    ap.add_argument("--fmu", default=str(FMU))
+    args = ap.parse_args(argv)
+
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
+
+    grades = {s: ([int(g) for g in args.grades.split(",")] if args.grades else [SETS[s]["grade"]]) for s in SETS}
+    set_b = json.loads(SET_B.read_text())
+    jobs = [(s, g, c, d, seed) for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
+    t0 = time.time()
+    if args.scheduler:
+        client = Client(args.scheduler)
+    else:
+        client = Client(LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=None))
+    try:
+        futures = [client.submit(run_case, args.fmu, s, g, c, d, seed, set_b, pure=False) for s, g, c, d, seed in jobs]
+        wave_jobs = [(s, g, c, d) for s in SETS for g in grades[s] for c, d in FAULTS]
+        wave_futures = {client.submit(sa_waveform, args.fmu, s, g, d, 0, set_b, pure=False): (s, g, c) for s, g, c, d in wave_jobs}
+        rows = []
+        waves = {}
+        everything = futures + list(wave_futures)
+        for fut in tqdm(as_completed(everything), total=len(everything), desc="GearDyn runs", unit="run"):
+            if fut in wave_futures:
+                waves[wave_futures[fut]] = fut.result()
+            else:
+                rows.append(fut.result())
+    finally:
+        client.close()
+    order = {(s, g, c, seed): i for i, (s, g, c, _, seed) in enumerate(jobs)}
+    rows.sort(key=lambda r: order[(r["set"], r["grade"], r["case"], r["seed"])])
+    md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds)
+    print(md)
+    print(f"{len(rows)} runs in {time.time() - t0:.0f} s; wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
