@@ -14,6 +14,7 @@ Writes to the output folder (default out/paper_study):
   pod.png                  (with --seeds >= 20) probability of detection against fault diameter
 
     .venv/bin/python examples/paper_study.py [--out DIR] [--seeds N] [--grades 7,10] [--scheduler ADDRESS]
+                                             [--contact unilateral|linear]
 
 Runs go on Dask: a LocalCluster on this machine by default, or an existing cluster with
 --scheduler (its workers need fmpy and read the FMU from the same path).
@@ -45,12 +46,13 @@ INDICATORS = ["rms", "kurtosis", "crest_factor", "fm0", "fm4", "m6a", "m8a", "en
 PAPER = {"A": {"simulation": "F2 (LQF1 masked)", "experiment": "F3"}, "B": {"simulation": "F1", "experiment": "F1"}}
 
 
-def start_values(gear_set, grade, diameter, seed, set_b=None):
+def start_values(gear_set, grade, diameter, seed, set_b=None, extra=None):
     values = {}
     if gear_set == "B":
         values.update(set_b if set_b is not None else json.loads(SET_B.read_text()))
     values.update({"pinion.grade": grade, "gear.grade": grade, "fault.diameter": diameter, "seed": seed,
                    "sa.settle_time": SETTLE})
+    values.update(extra or {})
     return values
 
 
@@ -60,13 +62,13 @@ def duration(gear_set):
     return SETTLE + (zp + 1.05) * revolution  # z_p whole revolutions after the first boundary
 
 
-def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None):
+def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None):
     """One run: the FMU's online SA indicators at the end. Cheap: few communication steps."""
     from fmpy import simulate_fmu
 
     stop = duration(gear_set)
     names = ["sa." + k for k in INDICATORS] + ["sa.revolutions"]
-    r = simulate_fmu(fmu, stop_time=stop, output_interval=stop / 20, start_values=start_values(gear_set, grade, diameter, seed, set_b),
+    r = simulate_fmu(fmu, stop_time=stop, output_interval=stop / 20, start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
                      output=names)
     row = {"set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
            "revolutions": int(r["sa.revolutions"][-1])}
@@ -74,16 +76,41 @@ def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None):
     return row
 
 
-def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None):
-    """The SA itself (for the figure), from vibration.acceleration_y sampled at 25 kHz."""
+def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None, extra=None, signal="vibration.acceleration_y"):
+    """The SA itself (for the figure, or of another signal), from the signal sampled at 25 kHz."""
     from fmpy import simulate_fmu
 
     r = simulate_fmu(fmu, stop_time=duration(gear_set), output_interval=4e-5,
-                     start_values=start_values(gear_set, grade, diameter, seed, set_b),
-                     output=["gear.angle", "vibration.acceleration_y"])
+                     start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
+                     output=["gear.angle", signal])
     i0 = gd.settle_index(r["time"], SETTLE)
-    sa, _ = gd.synchronous_average(r["gear.angle"], r["vibration.acceleration_y"], 1024, r["gear.angle"][i0])
+    sa, _ = gd.synchronous_average(r["gear.angle"], r[signal], 1024, r["gear.angle"][i0])
     return sa
+
+
+def dask_map(fn, jobs, scheduler=None, desc="GearDyn runs"):
+    """fn(*job) for every job on Dask (a LocalCluster unless a scheduler address is given), with a
+    progress bar; results in the order of the jobs."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
+
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        client = Client(LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=None))
+    try:
+        futures = [client.submit(fn, *job, pure=False) for job in jobs]
+        index = {f.key: i for i, f in enumerate(futures)}
+        results = [None] * len(jobs)
+        for fut in tqdm(as_completed(futures), total=len(futures), desc=desc, unit="run"):
+            results[index[fut.key]] = fut.result()
+        return results
+    finally:
+        client.close()
+
+
+def _task(kind, *args):
+    return run_case(*args) if kind == "indicators" else sa_waveform(*args)
 
 
 def detectable(rows, gear_set, grade, indicator):
@@ -199,36 +226,22 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, default=6, help="gear pairs per case (paper: 6)")
     ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
     ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
+    ap.add_argument("--contact", choices=["unilateral", "linear"], default="unilateral",
+                    help="mesh.contact_model (linear: the paper group's published simplification)")
     ap.add_argument("--fmu", default=str(FMU))
     args = ap.parse_args(argv)
-
-    from dask.distributed import Client, LocalCluster, as_completed
-    from tqdm import tqdm
+    extra = {"mesh.contact_model": 1 if args.contact == "unilateral" else 2}
 
     grades = {s: ([int(g) for g in args.grades.split(",")] if args.grades else [SETS[s]["grade"]]) for s in SETS}
     set_b = json.loads(SET_B.read_text())
     jobs = [(s, g, c, d, seed) for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
+    wave_jobs = [(s, g, c, d) for s in SETS for g in grades[s] for c, d in FAULTS]
     t0 = time.time()
-    if args.scheduler:
-        client = Client(args.scheduler)
-    else:
-        client = Client(LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=None))
-    try:
-        futures = [client.submit(run_case, args.fmu, s, g, c, d, seed, set_b, pure=False) for s, g, c, d, seed in jobs]
-        wave_jobs = [(s, g, c, d) for s in SETS for g in grades[s] for c, d in FAULTS]
-        wave_futures = {client.submit(sa_waveform, args.fmu, s, g, d, 0, set_b, pure=False): (s, g, c) for s, g, c, d in wave_jobs}
-        rows = []
-        waves = {}
-        everything = futures + list(wave_futures)
-        for fut in tqdm(as_completed(everything), total=len(everything), desc="GearDyn runs", unit="run"):
-            if fut in wave_futures:
-                waves[wave_futures[fut]] = fut.result()
-            else:
-                rows.append(fut.result())
-    finally:
-        client.close()
-    order = {(s, g, c, seed): i for i, (s, g, c, _, seed) in enumerate(jobs)}
-    rows.sort(key=lambda r: order[(r["set"], r["grade"], r["case"], r["seed"])])
+    tasks = [("indicators", args.fmu, s, g, c, d, seed, set_b, extra) for s, g, c, d, seed in jobs]
+    tasks += [("waveform", args.fmu, s, g, d, 0, set_b, extra) for s, g, c, d in wave_jobs]
+    results = dask_map(_task, tasks, args.scheduler)
+    rows = results[: len(jobs)]
+    waves = {(s, g, c): w for (s, g, c, _), w in zip(wave_jobs, results[len(jobs):])}
     md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds)
     print(md)
     print(f"{len(rows)} runs in {time.time() - t0:.0f} s; wrote {args.out}")
