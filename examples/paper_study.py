@@ -43,7 +43,7 @@ SETTLE = 0.3
 MOTOR = 2 * math.pi * 40
 INDICATORS = ["rms", "kurtosis", "crest_factor", "fm0", "fm4", "m6a", "m8a", "energy_ratio"]
 # What the paper found (§4.2): the smallest severity at which the fault shows.
-PAPER = {"A": {"simulation": "F2 (LQF1 masked)", "experiment": "F3"}, "B": {"simulation": "F1", "experiment": "F1"}}
+PAPER = {"A": {"simulation": "LQF1 masked", "experiment": "F3"}, "B": {"simulation": "F1", "experiment": "F1"}}
 
 
 def start_values(gear_set, grade, diameter, seed, set_b=None, extra=None):
