@@ -17,7 +17,7 @@ fn same_seed_same_gear_pair_other_seed_different() {
 fn uniform_stream_is_the_documented_map_of_chacha8() {
     // (x >> 11) * 2^-53 of ChaCha8 seeded by seed_from_u64: in [0, 1), and its mean and variance.
     let mut s = UniformStream::new(0);
-    let v: Vec<f64> = (0..200_000).map(|_| s.next()).collect();
+    let v: Vec<f64> = (0..200_000).map(|_| s.uniform()).collect();
     assert!(v.iter().all(|&x| (0.0..1.0).contains(&x)));
     let mean = v.iter().sum::<f64>() / v.len() as f64;
     let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
@@ -33,15 +33,15 @@ fn draw_order_is_pinion_then_gear_per_tooth_fha_ff_n_phi_roughness() {
     let around = |u: f64, nominal: f64| nominal * (1.0 + 3f64.sqrt() * cv * (2.0 * u - 1.0));
     let nom = GradeTolerances::din3962(10);
     for t in &d.pinion {
-        assert_eq!(t.f_ha, around(s.next(), nom.f_ha));
-        assert_eq!(t.f_f, around(s.next(), nom.f_f));
-        assert_eq!(t.cycles, around(s.next(), 2.5));
-        assert_eq!(t.phase, -std::f64::consts::PI + 2.0 * std::f64::consts::PI * s.next());
+        assert_eq!(t.f_ha, around(s.uniform(), nom.f_ha));
+        assert_eq!(t.f_f, around(s.uniform(), nom.f_f));
+        assert_eq!(t.cycles, around(s.uniform(), 2.5));
+        assert_eq!(t.phase, -std::f64::consts::PI + 2.0 * std::f64::consts::PI * s.uniform());
         for r in &t.roughness {
-            assert_eq!(*r, 3f64.sqrt() * (2.0 * s.next() - 1.0));
+            assert_eq!(*r, 3f64.sqrt() * (2.0 * s.uniform() - 1.0));
         }
     }
-    assert_eq!(d.gear[0].f_ha, around(s.next(), nom.f_ha));
+    assert_eq!(d.gear[0].f_ha, around(s.uniform(), nom.f_ha));
 }
 
 #[test]

@@ -16,7 +16,6 @@ fn check_model_description(xml: &str) -> Result<usize, String> {
     let mut reader = Reader::from_str(xml);
     let (mut vrs, mut outputs, mut listed) = (HashSet::new(), Vec::new(), HashSet::new());
     let (mut index, mut in_outputs, mut current_type_key) = (0usize, false, None::<(String, String)>);
-    let mut pending_causality = String::new();
     loop {
         match reader.read_event().map_err(|e| format!("XML not well-formed at {}: {e}", reader.buffer_position()))? {
             Event::Eof => break,
@@ -29,9 +28,8 @@ fn check_model_description(xml: &str) -> Result<usize, String> {
                         index += 1;
                         let vr = attr("valueReference").ok_or("ScalarVariable without valueReference")?;
                         let name = attr("name").unwrap_or_default();
-                        pending_causality = attr("causality").unwrap_or_default();
                         current_type_key = Some((name, vr));
-                        if pending_causality == "output" {
+                        if attr("causality").as_deref() == Some("output") {
                             outputs.push(index);
                         }
                     }
@@ -57,7 +55,6 @@ fn check_model_description(xml: &str) -> Result<usize, String> {
             _ => {}
         }
     }
-    let _ = pending_causality;
     for i in &outputs {
         if !listed.contains(i) {
             return Err(format!("output variable {i} is not listed in ModelStructure/Outputs"));

@@ -59,7 +59,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                imp::free_instance::<M>(c)
+                unsafe { imp::free_instance::<M>(c) }
             }
 
             #[no_mangle]
@@ -107,17 +107,17 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-                with_instance::<M>(c, "fmi2GetFMUstate", F::FmuState, |i| imp::get_fmu_state(i, s))
+                with_instance::<M>(c, "fmi2GetFMUstate", F::FmuState, |i| unsafe { imp::get_fmu_state(i, s) })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
-                with_instance::<M>(c, "fmi2SetFMUstate", F::FmuState, |i| imp::set_fmu_state(i, s))
+                with_instance::<M>(c, "fmi2SetFMUstate", F::FmuState, |i| unsafe { imp::set_fmu_state(i, s) })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-                with_instance::<M>(c, "fmi2FreeFMUstate", F::FmuState, |i| imp::free_fmu_state(i, s))
+                with_instance::<M>(c, "fmi2FreeFMUstate", F::FmuState, |i| unsafe { imp::free_fmu_state(i, s) })
             }
 
             #[no_mangle]
@@ -126,7 +126,7 @@ macro_rules! export_fmi2 {
                     if size.is_null() {
                         return i.null_argument("fmi2SerializedFMUstateSize");
                     }
-                    match imp::serialize::<M>(s) {
+                    match unsafe { imp::serialize::<M>(s) } {
                         Ok(b) => {
                             unsafe { *size = b.len() };
                             OK
@@ -138,7 +138,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
-                with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| match imp::serialize::<M>(s) {
+                with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| match unsafe { imp::serialize::<M>(s) } {
                     Ok(b) if b.len() <= size && !buf.is_null() => {
                         unsafe { std::ptr::copy_nonoverlapping(b.as_ptr() as *const fmi2Byte, buf, b.len()) };
                         OK

@@ -115,7 +115,10 @@ impl<M: CoSimulation> Instance<M> {
 }
 
 /// Run `f` on the instance if `function` is allowed in its state; catch any panic.
-pub fn with_instance<M: CoSimulation>(
+///
+/// # Safety
+/// `c` is NULL or a component returned by `instantiate::<M>` and not yet freed.
+pub unsafe fn with_instance<M: CoSimulation>(
     c: fmi2Component,
     name: &str,
     function: Function,
@@ -158,6 +161,9 @@ unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
 }
 
 /// fmi2Instantiate. NULL on any refusal (after logging it where a logger exists).
+///
+/// # Safety
+/// The pointers are NULL or valid as the FMI 2.0 standard defines them for fmi2Instantiate.
 pub unsafe fn instantiate<M: CoSimulation>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
@@ -212,7 +218,9 @@ pub unsafe fn instantiate<M: CoSimulation>(
     })
 }
 
-pub fn free_instance<M: CoSimulation>(c: fmi2Component) {
+/// # Safety
+/// `c` is NULL or a component returned by `instantiate::<M>`, freed at most once.
+pub unsafe fn free_instance<M: CoSimulation>(c: fmi2Component) {
     guarded((), || {
         if c.is_null() {
             return;
@@ -510,7 +518,9 @@ pub fn do_step<M: CoSimulation>(inst: &mut Instance<M>, t: f64, h: f64) -> fmi2S
     }
 }
 
-pub fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `out` is NULL or points to an fmi2FMUstate slot holding NULL or a state of this instance.
+pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut fmi2FMUstate) -> fmi2Status {
     if out.is_null() {
         return inst.error("fmi2GetFMUstate: FMUstate pointer is NULL");
     }
@@ -534,7 +544,9 @@ pub fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut fmi2FMUs
     OK
 }
 
-pub fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `s` is NULL or a state returned by `get_fmu_state` or `deserialize` for this model, not freed.
+pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUstate) -> fmi2Status {
     if s.is_null() {
         return inst.error("fmi2SetFMUstate: FMUstate is NULL");
     }
@@ -571,7 +583,9 @@ impl<M: CoSimulation> Instance<M> {
     }
 }
 
-pub fn free_fmu_state<M: CoSimulation>(_inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `s` is NULL or points to a slot holding NULL or a state of this model.
+pub unsafe fn free_fmu_state<M: CoSimulation>(_inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
     if s.is_null() {
         return OK;
     }
@@ -585,7 +599,9 @@ pub fn free_fmu_state<M: CoSimulation>(_inst: &mut Instance<M>, s: *mut fmi2FMUs
     OK
 }
 
-pub fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, String> {
+/// # Safety
+/// `s` is NULL or a state of this model, not freed.
+pub unsafe fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, String> {
     if s.is_null() {
         return Err("FMUstate is NULL".into());
     }
@@ -642,6 +658,9 @@ pub fn unsupported<M: CoSimulation>(inst: &mut Instance<M>, func: &str, why: &st
 }
 
 /// Slices from C arrays; NULL with n = 0 is an empty slice.
+///
+/// # Safety
+/// `p` is NULL or points to `n` valid elements that outlive the slice.
 pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
@@ -653,6 +672,8 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
+/// # Safety
+/// As `slice`, and nothing else aliases the elements.
 pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])

@@ -63,12 +63,12 @@ impl UniformStream {
     pub fn new(seed: u64) -> Self {
         UniformStream(ChaCha8Rng::seed_from_u64(seed))
     }
-    pub fn next(&mut self) -> f64 {
+    pub fn uniform(&mut self) -> f64 {
         (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
     /// Uniform with mean `nominal` and coefficient of variation `cv`.
     fn around(&mut self, nominal: f64, cv: f64) -> f64 {
-        nominal * (1.0 + 3f64.sqrt() * cv * (2.0 * self.next() - 1.0))
+        nominal * (1.0 + 3f64.sqrt() * cv * (2.0 * self.uniform() - 1.0))
     }
 }
 
@@ -101,9 +101,9 @@ impl ProfileDeviations {
                     let f_ha = rng.around(nom.f_ha, p.profile_scatter);
                     let f_f = rng.around(nom.f_f, p.profile_scatter);
                     let cycles = rng.around(g.profile_cycles, p.profile_scatter);
-                    let phase = -PI + 2.0 * PI * rng.next();
+                    let phase = -PI + 2.0 * PI * rng.uniform();
                     let roughness =
-                        (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.next() - 1.0)).collect();
+                        (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.uniform() - 1.0)).collect();
                     ToothProfile { f_ha, f_f, cycles, phase, err: nom.err, roughness }
                 })
                 .collect()
