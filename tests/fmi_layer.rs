@@ -1,0 +1,145 @@
+//! The generic FMI layer with a model that misbehaves: a panic inside the model never crosses
+//! the C boundary, the instance reports it and can be reset. Uses fmi-sys's variadic C logger.
+use std::ffi::c_void;
+use std::sync::{Mutex, OnceLock};
+
+use geardyn::fmi2::instance::{self as imp, with_instance, ERROR, OK};
+use geardyn::fmi2::state_machine::{Function as F, State};
+use geardyn::fmi2::sys::*;
+use geardyn::fmi2::*;
+use serde::{Deserialize, Serialize};
+
+static LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+struct Capture;
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, r: &log::Record) {
+        LOG.lock().unwrap().push(format!("{}", r.args()));
+    }
+    fn flush(&self) {}
+}
+
+fn logged() -> String {
+    LOG.lock().unwrap().join("\n")
+}
+
+/// A model that panics when its input exceeds 1.
+struct Panicky {
+    y: f64,
+}
+
+#[derive(Clone, Serialize, Deserialize)]
+struct Snap(f64);
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "Panicky",
+    model_identifier: "Panicky",
+    description: "test model",
+    version: "0",
+    generation_tool: "test",
+    default_experiment: (0.0, 1.0, 0.1),
+    log_categories: &[("logStatusError", "errors"), ("logAll", "all")],
+    units: &[],
+    enum_types: &[],
+};
+
+static VARS: [Variable; 2] = [
+    Variable { name: "u", vr: 1, ty: VarType::Real, causality: Causality::Input, variability: Variability::Continuous, start: Start::Real(0.0), unit: None, display_unit: None, min: None, max: None, description: "" },
+    Variable { name: "y", vr: 2, ty: VarType::Real, causality: Causality::Output, variability: Variability::Continuous, start: Start::None, unit: None, display_unit: None, min: None, max: None, description: "" },
+];
+
+impl CoSimulation for Panicky {
+    type Snapshot = Snap;
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+    fn table() -> &'static VariableTable {
+        static T: OnceLock<VariableTable> = OnceLock::new();
+        T.get_or_init(|| VariableTable::new(&VARS))
+    }
+    fn build(_: &Values) -> Result<Self, String> {
+        Ok(Panicky { y: 0.0 })
+    }
+    fn publish(&self, v: &mut Values) {
+        v.set(1, Value::Real(self.y));
+    }
+    fn do_step(&mut self, h: f64, v: &Values) -> Result<(), String> {
+        let u = v.real(0);
+        if u > 1.0 {
+            let empty: Vec<f64> = Vec::new();
+            self.y = empty[7]; // an index out of bounds: a panic deep in the model
+        }
+        self.y += u * h;
+        Ok(())
+    }
+    fn snapshot(&self) -> Snap {
+        Snap(self.y)
+    }
+    fn restore(&mut self, s: &Snap) {
+        self.y = s.0;
+    }
+}
+
+fn instantiate() -> fmi2Component {
+    let _ = log::set_logger(&Capture).map(|_| log::set_max_level(log::LevelFilter::Trace));
+    let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
+        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut::<c_void>(),
+    }));
+    let guid = std::ffi::CString::new(guid::<Panicky>()).unwrap();
+    let c = unsafe { imp::instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), callbacks, 0) };
+    assert!(!c.is_null());
+    c
+}
+
+fn call(c: fmi2Component, f: F, g: impl FnOnce(&mut imp::Instance<Panicky>) -> fmi2Status) -> fmi2Status {
+    unsafe { with_instance::<Panicky>(c, "test", f, g) }
+}
+
+fn initialise(c: fmi2Component) {
+    assert_eq!(call(c, F::SetupExperiment, |i| imp::setup_experiment(i, 0.0, None)), OK);
+    assert_eq!(call(c, F::EnterInitializationMode, imp::enter_initialization_mode), OK);
+    assert_eq!(call(c, F::ExitInitializationMode, imp::exit_initialization_mode), OK);
+}
+
+#[test]
+fn a_panic_in_the_model_is_caught_logged_and_the_instance_can_be_reset() {
+    let c = instantiate();
+    initialise(c);
+    assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), OK);
+    assert_eq!(call(c, F::Set, |i| imp::set_real(i, &[1], &[5.0])), OK);
+    // The model panics: fmi2Error, a log line, and the instance in the error state.
+    assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.1, 0.1)), ERROR);
+    assert!(logged().contains("caught panic"), "{}", logged());
+    assert!(logged().contains("index out of bounds"), "{}", logged());
+    assert_eq!(unsafe { &*(c as *mut imp::Instance<Panicky>) }.state, State::Error);
+    // Further steps are refused as an illegal call sequence, not attempted.
+    assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.1, 0.1)), ERROR);
+    assert!(logged().contains("illegal call sequence"));
+    // fmi2Reset brings it back with its start values; it runs again.
+    assert_eq!(call(c, F::Reset, imp::reset), OK);
+    initialise(c);
+    assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), OK);
+    let mut y = [f64::NAN];
+    assert_eq!(call(c, F::Get, |i| imp::get_real(i, &[2], &mut y)), OK);
+    assert_eq!(y[0], 0.0, "u is back at its start value 0");
+    unsafe { imp::free_instance::<Panicky>(c) };
+}
+
+#[test]
+fn the_logger_sees_the_text_through_percent_s() {
+    // A value with printf directives in the message must come out verbatim (no formatting of
+    // user text): fmi-sys's C logger formats the message with vsnprintf.
+    let c = instantiate();
+    let bad = [c"%n%s%d"];
+    let cats: Vec<&str> = bad.iter().map(|s| s.to_str().unwrap()).collect();
+    assert_eq!(call(c, F::SetDebugLogging, |i| imp::set_debug_logging(i, true, &cats)), ERROR);
+    assert!(logged().contains("\"%n%s%d\""), "{}", logged());
+    unsafe { imp::free_instance::<Panicky>(c) };
+}
