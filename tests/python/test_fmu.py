@@ -77,7 +77,7 @@ def test_physics_through_the_fmu(fmu_path):
 def test_bad_start_values_raise_and_the_log_names_the_variable(fmu_path, start, name):
     log = Log()
     with pytest.raises(FMICallException):
-        simulate_fmu(fmu_path, stop_time=0.01, start_values=start, logger=log, validate=False)
+        simulate_fmu(fmu_path, stop_time=0.01, start_values=start, logger=log)
     errors = [m for s, c, m in log.lines if s == 3]
     assert errors, log.lines
     assert any(name in m and ("allowed" in m) for m in errors), errors
