@@ -10,6 +10,13 @@ use geardyn::fmi2::*;
 use serde::{Deserialize, Serialize};
 
 static LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
+static BUILDS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+/// The tests share the build counter and the logger: they run one at a time.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 struct Capture;
 impl log::Log for Capture {
@@ -46,8 +53,9 @@ static INFO: ModelInfo = ModelInfo {
     enum_types: &[],
 };
 
-static VARS: [Variable; 2] = [
+static VARS: [Variable; 3] = [
     Variable { name: "u", vr: 1, ty: VarType::Real, causality: Causality::Input, variability: Variability::Continuous, start: Start::Real(0.0), unit: None, display_unit: None, min: None, max: None, description: "" },
+    Variable { name: "k", vr: 3, ty: VarType::Real, causality: Causality::Parameter, variability: Variability::Fixed, start: Start::Real(1.0), unit: None, display_unit: None, min: None, max: None, description: "" },
     Variable { name: "y", vr: 2, ty: VarType::Real, causality: Causality::Output, variability: Variability::Continuous, start: Start::None, unit: None, display_unit: None, min: None, max: None, description: "" },
 ];
 
@@ -61,10 +69,11 @@ impl CoSimulation for Panicky {
         T.get_or_init(|| VariableTable::new(&VARS))
     }
     fn build(_: &Values) -> Result<Self, String> {
+        BUILDS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         Ok(Panicky { y: 0.0 })
     }
     fn publish(&self, v: &mut Values) {
-        v.set(1, Value::Real(self.y));
+        v.set(2, Value::Real(self.y));
     }
     fn do_step(&mut self, h: f64, v: &Values) -> Result<(), String> {
         let u = v.real(0);
@@ -110,6 +119,7 @@ fn initialise(c: fmi2Component) {
 
 #[test]
 fn a_panic_in_the_model_is_caught_logged_and_the_instance_can_be_reset() {
+    let _serial = serial();
     let c = instantiate();
     initialise(c);
     assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), OK);
@@ -134,6 +144,7 @@ fn a_panic_in_the_model_is_caught_logged_and_the_instance_can_be_reset() {
 
 #[test]
 fn the_logger_sees_the_text_through_percent_s() {
+    let _serial = serial();
     // A value with printf directives in the message must come out verbatim (no formatting of
     // user text): fmi-sys's C logger formats the message with vsnprintf.
     let c = instantiate();
@@ -142,4 +153,38 @@ fn the_logger_sees_the_text_through_percent_s() {
     assert_eq!(call(c, F::SetDebugLogging, |i| imp::set_debug_logging(i, true, &cats)), ERROR);
     assert!(logged().contains("\"%n%s%d\""), "{}", logged());
     unsafe { imp::free_instance::<Panicky>(c) };
+}
+
+#[test]
+fn restoring_a_state_rebuilds_the_model_only_when_its_parameters_differ() {
+    use std::sync::atomic::Ordering::SeqCst;
+    let _serial = serial();
+    let c = instantiate();
+    initialise(c);
+    assert_eq!(call(c, F::Set, |i| imp::set_real(i, &[1], &[0.5])), OK);
+    assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), OK);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(call(c, F::FmuState, |i| unsafe { imp::get_fmu_state(i, &mut state) }), OK);
+    assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.1, 0.1)), OK);
+    let builds = BUILDS.load(SeqCst);
+    assert_eq!(call(c, F::FmuState, |i| unsafe { imp::set_fmu_state(i, state) }), OK);
+    assert_eq!(BUILDS.load(SeqCst), builds, "same parameters: the model is reused, not rebuilt");
+    let mut y = [0.0];
+    assert_eq!(call(c, F::Get, |i| imp::get_real(i, &[2], &mut y)), OK);
+    assert_eq!(y[0], 0.05, "restored to the state after one step");
+    // Another instance with another parameter value: the state's parameters force a rebuild.
+    let d = instantiate();
+    assert_eq!(call(d, F::Set, |i| imp::set_real(i, &[3], &[2.0])), OK);
+    initialise(d);
+    let before = BUILDS.load(SeqCst);
+    assert_eq!(call(d, F::FmuState, |i| unsafe { imp::set_fmu_state(i, state) }), OK);
+    assert_eq!(BUILDS.load(SeqCst), before + 1);
+    let mut v = [0.0; 2];
+    assert_eq!(call(d, F::Get, |i| imp::get_real(i, &[2, 3], &mut v)), OK);
+    assert_eq!(v, [0.05, 1.0], "the state's output and its parameter k = 1, not d's k = 2");
+    assert_eq!(call(c, F::FmuState, |i| unsafe { imp::free_fmu_state(i, &mut state) }), OK);
+    unsafe {
+        imp::free_instance::<Panicky>(c);
+        imp::free_instance::<Panicky>(d);
+    }
 }

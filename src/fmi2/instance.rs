@@ -552,20 +552,18 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
     }
     // SAFETY: a state this library allocated in fmi2GetFMUstate or fmi2DeSerializeFMUstate.
     let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
-    let previous = (inst.values.clone(), inst.model.take(), inst.built_from.take());
+    let previous = inst.values.clone();
     inst.values = saved.values.clone();
     if let Some(snap) = &saved.model {
-        if let Err(e) = inst.ensure_model_from_saved() {
-            (inst.values, inst.model, inst.built_from) = previous;
+        // Rebuilt only if the state's parameters differ from the current model's.
+        if let Err(e) = inst.ensure_model() {
+            inst.values = previous;
             return inst.error(&format!("fmi2SetFMUstate: {e}"));
         }
         if let Some(m) = inst.model.as_mut() {
             m.restore(snap);
             m.publish(&mut inst.values);
         }
-    } else {
-        // Keep a model already built for the same parameters; it is rebuilt when needed.
-        (inst.model, inst.built_from) = (previous.1, previous.2);
     }
     inst.state = saved.state;
     inst.time = saved.time;
@@ -574,14 +572,6 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
     OK
 }
 
-impl<M: CoSimulation> Instance<M> {
-    fn ensure_model_from_saved(&mut self) -> Result<(), String> {
-        let params = parameter_values::<M>(&self.values);
-        self.model = Some(M::build(&self.values)?);
-        self.built_from = Some(params);
-        Ok(())
-    }
-}
 
 /// # Safety
 /// `s` is NULL or points to a slot holding NULL or a state of this model.

@@ -136,6 +136,9 @@ pub struct Simulation {
     b_speed: Vec<f64>,
     rows: [Vec<f64>; NDOF],
     cache: Option<StepCache>,
+    /// Travel (modulo the base pitch) at which the oldest pair leaves the path: a pair-change
+    /// threshold, with 0 (a pair enters).
+    exit_travel: f64,
     state: State,
 }
 
@@ -154,6 +157,7 @@ impl Simulation {
             }
         }
         let geo = Geometry::new(&params)?;
+        let exit_travel = geo.length - geo.base_pitch * (geo.length / geo.base_pitch).floor();
         let fault = ToothFault::new(&params, &geo)?;
         let stiffness = MeshStiffness::new(&params, &geo);
         let profiles = ProfileDeviations::new(&params);
@@ -200,6 +204,7 @@ impl Simulation {
             b_speed,
             rows,
             cache: None,
+            exit_travel,
             state,
         };
         sim.static_equilibrium();
@@ -494,7 +499,7 @@ impl Simulation {
         let mut kin: Option<f64> = None;
         // A pair enters or leaves where the travel passes s_start or s_end modulo the base pitch.
         if delta != 0.0 {
-            for e in [0.0, geo.length - pb * (geo.length / pb).floor()] {
+            for e in [0.0, self.exit_travel] {
                 let k = (s0.mesh_travel - e) / pb;
                 let target = if delta > 0.0 { e + pb * (k.floor() + 1.0) } else { e + pb * (k.ceil() - 1.0) };
                 let theta = (target - s0.mesh_travel) / delta;
