@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ba902c4e-3944-66bc-ca8c-1619c334a1a9}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{1d5867e0-0e2e-dbb5-ad20-106833f053de}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -54,8 +54,8 @@
   <TypeDefinitions>
     <SimpleType name="ContactModel">
       <Enumeration>
-        <Item name="unilateral" value="1" description="drive-flank contact, clearance 2b, back-flank contact (the paper)"/>
-        <Item name="linear" value="2" description="k c for any sign, no backlash (the paper group's published code)"/>
+        <Item name="unilateral" value="1" description="drive-flank contact, clearance 2b, back-flank contact; tip corners outside the path with mesh.corner_contact (the default)"/>
+        <Item name="linear" value="2" description="k c for any sign, no backlash: the paper group's published simplification (pairs can pull)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -184,258 +184,268 @@
       <Real unit="m" displayUnit="um" min="0.0" max="0.001" start="5e-5"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="mesh.contact_model" valueReference="61" description="contact law of a tooth pair" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh.contact_model" valueReference="61" description="contact law of a tooth pair (docs/model.md §5)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="ContactModel" min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- 31 -->
+    <ScalarVariable name="mesh.corner_contact" valueReference="69" description="tip-corner contact outside the path of contact (unilateral law; docs/model.md §5.1)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 32 -->
     <ScalarVariable name="pinion.grade" valueReference="62" description="DIN 3962 precision grade of the pinion" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="12" start="10"/>
     </ScalarVariable>
-    <!-- 32 -->
+    <!-- 33 -->
     <ScalarVariable name="gear.grade" valueReference="63" description="DIN 3962 precision grade of the gear" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="12" start="10"/>
     </ScalarVariable>
-    <!-- 33 -->
+    <!-- 34 -->
     <ScalarVariable name="pinion.profile_cycles" valueReference="64" description="nominal sine cycles of the pinion profile form deviation" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="50.0" start="2.5"/>
     </ScalarVariable>
-    <!-- 34 -->
+    <!-- 35 -->
     <ScalarVariable name="gear.profile_cycles" valueReference="65" description="nominal sine cycles of the gear profile form deviation" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="50.0" start="3.5"/>
     </ScalarVariable>
-    <!-- 35 -->
+    <!-- 36 -->
     <ScalarVariable name="profile_scatter" valueReference="66" description="coefficient of variation of the per-tooth f_Ha, f_f, n" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="0.5" start="0.1"/>
     </ScalarVariable>
-    <!-- 36 -->
+    <!-- 37 -->
     <ScalarVariable name="roughness_points" valueReference="67" description="points of the per-tooth roughness along the flank" causality="parameter" variability="fixed" initial="exact">
       <Integer min="2" max="10000" start="50"/>
     </ScalarVariable>
-    <!-- 37 -->
+    <!-- 38 -->
     <ScalarVariable name="profile_errors" valueReference="68" description="profile deviations on (false: ideal involutes)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 38 -->
+    <!-- 39 -->
+    <ScalarVariable name="roughness_spline" valueReference="70" description="roughness points joined by a natural cubic spline (false: straight lines, with slope jumps)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 40 -->
     <ScalarVariable name="fault.diameter" valueReference="80" description="diameter d of the cylindrical cut in the driven gear (0: healthy)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="0.1" start="0.0"/>
     </ScalarVariable>
-    <!-- 39 -->
+    <!-- 41 -->
     <ScalarVariable name="fault.tooth" valueReference="81" description="faulty gear tooth (teeth numbered in the order they enter the mesh)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="999" start="0"/>
     </ScalarVariable>
-    <!-- 40 -->
+    <!-- 42 -->
     <ScalarVariable name="fault.center_offset" valueReference="82" description="cut centre moved along the flank from the pitch point (arc length, + toward the tip)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="-0.1" max="0.1" start="0.0"/>
     </ScalarVariable>
-    <!-- 41 -->
+    <!-- 43 -->
     <ScalarVariable name="fault.depth_ratio" valueReference="83" description="depth of the cut as a fraction of d (0.5: centre on the flank)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.01" max="0.99" start="0.5"/>
     </ScalarVariable>
-    <!-- 42 -->
+    <!-- 44 -->
     <ScalarVariable name="seed" valueReference="84" description="seed of the gear pair's profile deviations (ChaCha8)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2147483647" start="0"/>
     </ScalarVariable>
-    <!-- 43 -->
+    <!-- 45 -->
     <ScalarVariable name="solver.step" valueReference="85" description="internal fixed step of the integrator" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="us" min="1e-9" max="0.001" start="2.5e-6"/>
     </ScalarVariable>
-    <!-- 44 -->
+    <!-- 46 -->
     <ScalarVariable name="sa.settle_time" valueReference="90" description="settling time before the online synchronous average starts" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="10000.0" start="0.3"/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 47 -->
     <ScalarVariable name="sa.points_per_revolution" valueReference="91" description="points per gear revolution of the online synchronous average" causality="parameter" variability="fixed" initial="exact">
       <Integer min="16" max="65536" start="1024"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 48 -->
     <ScalarVariable name="contact_ratio" valueReference="100" description="contact ratio eps = L / p_b" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 49 -->
     <ScalarVariable name="mesh.mean_stiffness" valueReference="101" description="mean mesh stiffness over a base pitch" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 50 -->
     <ScalarVariable name="mesh.frequency" valueReference="102" description="mesh frequency at the start motor speed" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="Hz"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 51 -->
     <ScalarVariable name="pinion.f_Ha" valueReference="103" description="nominal profile slope deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 52 -->
     <ScalarVariable name="pinion.f_f" valueReference="104" description="nominal profile form deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 53 -->
     <ScalarVariable name="pinion.Err" valueReference="105" description="nominal irregularity (standard deviation) of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 54 -->
     <ScalarVariable name="gear.f_Ha" valueReference="106" description="nominal profile slope deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 55 -->
     <ScalarVariable name="gear.f_f" valueReference="107" description="nominal profile form deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 56 -->
     <ScalarVariable name="gear.Err" valueReference="108" description="nominal irregularity (standard deviation) of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 57 -->
     <ScalarVariable name="pinion.bearing_force_x" valueReference="200" description="spring force the pinion bearing takes, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 58 -->
     <ScalarVariable name="pinion.bearing_force_y" valueReference="201" description="spring force the pinion bearing takes, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 59 -->
     <ScalarVariable name="pinion.bearing_force_z" valueReference="202" description="spring force the pinion bearing takes, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 60 -->
     <ScalarVariable name="gear.bearing_force_x" valueReference="203" description="spring force the gear bearing takes, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 61 -->
     <ScalarVariable name="gear.bearing_force_y" valueReference="204" description="spring force the gear bearing takes, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 62 -->
     <ScalarVariable name="gear.bearing_force_z" valueReference="205" description="spring force the gear bearing takes, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 63 -->
     <ScalarVariable name="pinion.acceleration_x" valueReference="206" description="pinion acceleration, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 64 -->
     <ScalarVariable name="pinion.acceleration_y" valueReference="207" description="pinion acceleration, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 65 -->
     <ScalarVariable name="pinion.acceleration_z" valueReference="208" description="pinion acceleration, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 66 -->
     <ScalarVariable name="gear.acceleration_x" valueReference="209" description="gear acceleration, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 67 -->
     <ScalarVariable name="gear.acceleration_y" valueReference="210" description="gear acceleration, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 68 -->
     <ScalarVariable name="gear.acceleration_z" valueReference="211" description="gear acceleration, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 69 -->
     <ScalarVariable name="vibration.acceleration_x" valueReference="212" description="sum of both gears' accelerations, x (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 70 -->
     <ScalarVariable name="vibration.acceleration_y" valueReference="213" description="sum of both gears' accelerations, y (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 71 -->
     <ScalarVariable name="vibration.acceleration_z" valueReference="214" description="sum of both gears' accelerations, z (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 72 -->
     <ScalarVariable name="mesh.contact_angle" valueReference="215" description="angle of the resultant mesh force to the pitch-circle tangent" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 73 -->
     <ScalarVariable name="mesh.force" valueReference="216" description="sum of the pair forces (drive flank positive)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 74 -->
     <ScalarVariable name="mesh.stiffness" valueReference="217" description="stiffness of the pairs in contact now" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 75 -->
     <ScalarVariable name="mesh.transmission_error" valueReference="218" description="dynamic transmission error r_bp phi_p - r_bg phi_g" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 76 -->
     <ScalarVariable name="mesh.pairs_in_contact" valueReference="219" description="number of tooth pairs touching" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 77 -->
     <ScalarVariable name="mesh.in_contact" valueReference="220" description="any tooth pair touching" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 78 -->
     <ScalarVariable name="fault.displacement_error" valueReference="221" description="displacement error of the faulty pair now (0 out of mesh)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 77 -->
-    <ScalarVariable name="pinion.angle" valueReference="222" description="accumulated pinion angle" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- 78 -->
-    <ScalarVariable name="pinion.speed" valueReference="223" description="pinion speed" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="rpm"/>
-    </ScalarVariable>
     <!-- 79 -->
-    <ScalarVariable name="gear.angle" valueReference="224" description="accumulated gear angle" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault.contact_angle" valueReference="228" description="geometric contact angle of the faulty pair (alpha out of mesh or healthy)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 80 -->
-    <ScalarVariable name="gear.speed" valueReference="225" description="gear speed" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="rpm"/>
+    <ScalarVariable name="pinion.angle" valueReference="222" description="accumulated pinion angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 81 -->
-    <ScalarVariable name="brake.speed" valueReference="226" description="brake speed" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pinion.speed" valueReference="223" description="pinion speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
     <!-- 82 -->
+    <ScalarVariable name="gear.angle" valueReference="224" description="accumulated gear angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 83 -->
+    <ScalarVariable name="gear.speed" valueReference="225" description="gear speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <!-- 84 -->
+    <ScalarVariable name="brake.speed" valueReference="226" description="brake speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <!-- 85 -->
     <ScalarVariable name="motor.torque" valueReference="227" description="torque the motor delivers to the input shaft" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 83 -->
+    <!-- 86 -->
     <ScalarVariable name="sa.revolutions" valueReference="230" description="whole gear revolutions in the online synchronous average" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 84 -->
+    <!-- 87 -->
     <ScalarVariable name="sa.rms" valueReference="231" description="RMS of the synchronous average of vibration.acceleration_y (gear revolution)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 85 -->
+    <!-- 88 -->
     <ScalarVariable name="sa.kurtosis" valueReference="232" description="kurtosis of the synchronous average" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 86 -->
+    <!-- 89 -->
     <ScalarVariable name="sa.crest_factor" valueReference="233" description="crest factor of the synchronous average" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 87 -->
+    <!-- 90 -->
     <ScalarVariable name="sa.fm0" valueReference="234" description="FM0: peak-to-peak over the sum of mesh-harmonic amplitudes" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 88 -->
+    <!-- 91 -->
     <ScalarVariable name="sa.fm4" valueReference="235" description="FM4: kurtosis of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 89 -->
+    <!-- 92 -->
     <ScalarVariable name="sa.m6a" valueReference="236" description="M6A: sixth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 90 -->
+    <!-- 93 -->
     <ScalarVariable name="sa.m8a" valueReference="237" description="M8A: eighth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 91 -->
+    <!-- 94 -->
     <ScalarVariable name="sa.energy_ratio" valueReference="238" description="energy ratio: RMS of the difference over RMS of the regular signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
       <Unknown index="57"/>
       <Unknown index="58"/>
       <Unknown index="59"/>
@@ -471,10 +481,11 @@
       <Unknown index="89"/>
       <Unknown index="90"/>
       <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
       <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
@@ -519,6 +530,9 @@
       <Unknown index="89"/>
       <Unknown index="90"/>
       <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

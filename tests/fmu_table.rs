@@ -35,15 +35,15 @@ fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
         "mesh.pairs_in_contact", "mesh.in_contact", "motor.torque", "brake.speed", "fault.displacement_error"] {
         assert!(names.contains(n), "{n} missing");
     }
-    // MODEL §8: 2 inputs; 12 + 14 + 9 + 6 parameters; 9 calculated parameters; 28 outputs;
-    // MODEL §9: 2 parameters and 9 outputs of the online synchronous average.
-    assert_eq!(vars.len(), 2 + 41 + 2 + 9 + 28 + 9);
+    // docs/model.md §8: 2 inputs; 12 + 14 + 11 + 6 parameters (with roughness_spline); 9
+    // calculated parameters; 29 outputs; §9: 2 parameters and 9 outputs of the online SA.
+    assert_eq!(vars.len(), 2 + 43 + 2 + 9 + 29 + 9);
 }
 
 #[test]
 fn start_values_are_set_a_and_the_default_inputs() {
     let start = table().start_values();
-    assert_eq!(fmu::parameters_from(&start), Parameters::set_a());
+    assert_eq!(fmu::parameters_from(&start).unwrap(), Parameters::set_a());
     assert_eq!(fmu::inputs_from(&start), Inputs::default());
 }
 
@@ -53,7 +53,7 @@ fn set_b_start_values_give_set_b() {
     for (name, v) in fmu::start_values_for(&Parameters::set_b()) {
         values.set(table().index(name), v);
     }
-    assert_eq!(fmu::parameters_from(&values), Parameters::set_b());
+    assert_eq!(fmu::parameters_from(&values).unwrap(), Parameters::set_b());
     // The shipped JSON carries the same pairs.
     let json = fmu::set_b_json();
     assert!(json.contains("\"gear.teeth\": 38") && json.contains("\"module\": 0.003") && json.contains("\"pinion.grade\": 7"));
@@ -139,4 +139,20 @@ fn outputs_published_after_build_are_the_library_outputs() {
     assert_eq!(v.real(table().index("mesh.force")), sim.outputs().mesh_force);
     assert_eq!(v.real(table().index("contact_ratio")), sim.geometry().contact_ratio);
     assert_eq!(v.real(table().index("gear.f_Ha")), 28e-6);
+}
+
+#[test]
+fn contact_models_come_from_one_table_and_unknown_values_are_refused() {
+    use geardyn::model::parameters::CONTACT_MODELS;
+    use geardyn::model::ContactModel;
+    let xml = fmu::model_description();
+    for (law, (name, value, _)) in CONTACT_MODELS {
+        assert_eq!(ContactModel::from_value(value).unwrap(), law);
+        assert!(xml.contains(&format!(r#"<Item name="{name}" value="{value}""#)), "{name} missing from the XML");
+    }
+    // A value outside the table decodes to an error naming the variable, not to a default law.
+    let mut values = table().start_values();
+    values.set(table().index("mesh.contact_model"), geardyn::fmi2::Value::Integer(3));
+    let err = fmu::parameters_from(&values).unwrap_err().to_string();
+    assert!(err.contains("mesh.contact_model = 3") && err.contains("1 = unilateral") && err.contains("2 = linear"), "{err}");
 }

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::{indicators, Indicators, OnlineSynchronousAverage};
 use crate::fmi2::{CoSimulation, ModelInfo, Value, Values, VariableTable};
-use crate::model::{ContactModel, Inputs, Parameters, Simulation, State};
+use crate::model::{ContactModel, Inputs, ParameterError, Parameters, Simulation, State};
 use variables::{ParamKind, ReadKind};
 
 pub struct GearDynFmu {
@@ -56,20 +56,18 @@ fn indices() -> &'static Indices {
     })
 }
 
-/// Parameters from the FMU's current values.
-pub fn parameters_from(values: &Values) -> Parameters {
+/// Parameters from the FMU's current values; an enumeration value that names no law is refused.
+pub fn parameters_from(values: &Values) -> Result<Parameters, ParameterError> {
     let mut p = Parameters::set_a();
     for (i, param) in &indices().params {
         match &param.kind {
             ParamKind::Real(_, set) => set(&mut p, values.real(*i)),
             ParamKind::Integer(_, set) => set(&mut p, values.integer(*i)),
             ParamKind::Boolean(_, set) => set(&mut p, values.boolean(*i)),
-            ParamKind::ContactModel => {
-                p.contact_model = if values.integer(*i) == 2 { ContactModel::Linear } else { ContactModel::Unilateral }
-            }
+            ParamKind::ContactModel => p.contact_model = ContactModel::from_value(values.integer(*i))?,
         }
     }
-    p
+    Ok(p)
 }
 
 pub fn inputs_from(values: &Values) -> Inputs {
@@ -88,8 +86,8 @@ pub fn start_values_for(p: &Parameters) -> Vec<(&'static str, Value)> {
             ParamKind::Integer(get, _) => (Value::Integer(get(p)), Value::Integer(get(&a))),
             ParamKind::Boolean(get, _) => (Value::Boolean(get(p)), Value::Boolean(get(&a))),
             ParamKind::ContactModel => (
-                Value::Integer(variables::contact_model_value(p.contact_model)),
-                Value::Integer(variables::contact_model_value(a.contact_model)),
+                Value::Integer(p.contact_model.value()),
+                Value::Integer(a.contact_model.value()),
             ),
         };
         if x != y {
@@ -129,7 +127,7 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn build(values: &Values) -> Result<Self, String> {
-        let sim = Simulation::with_inputs(parameters_from(values), inputs_from(values)).map_err(|e| e.to_string())?;
+        let sim = Simulation::with_inputs(parameters_from(values).map_err(|e| e.to_string())?, inputs_from(values)).map_err(|e| e.to_string())?;
         let ix = indices();
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
         Ok(GearDynFmu { sim, sa, indicators: Indicators::default() })

@@ -5,7 +5,8 @@
 use crate::diagnostics::Indicators;
 use crate::fmi2::{Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
 use crate::model::simulation::Outputs;
-use crate::model::{ContactModel, Inputs, Parameters, Simulation};
+use crate::model::parameters::{CONTACT_MODELS, CONTACT_MODEL_ITEMS};
+use crate::model::{Inputs, Parameters, Simulation};
 
 /// A parameter: its row and how it maps onto `Parameters`.
 pub struct Param {
@@ -50,17 +51,6 @@ pub enum ReadKind {
 pub const SA_SETTLE_TIME: (&str, u32, f64) = ("sa.settle_time", 90, 0.3);
 pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
 
-pub const CONTACT_MODELS: &[(&str, i32, &str)] = &[
-    ("unilateral", 1, "drive-flank contact, clearance 2b, back-flank contact (the paper)"),
-    ("linear", 2, "k c for any sign, no backlash (the paper group's published code)"),
-];
-
-pub fn contact_model_value(m: ContactModel) -> i32 {
-    match m {
-        ContactModel::Unilateral => 1,
-        ContactModel::Linear => 2,
-    }
-}
 
 macro_rules! real {
     ($name:expr, $vr:expr, $unit:expr, $disp:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr) => {
@@ -126,7 +116,26 @@ pub fn parameters() -> Vec<Param> {
         real!("gear.shaft_stiffness", 42, Some("N.m/rad"), None, [1e-3, 1e12], "output shaft torsional stiffness, gear to brake", |p| p.gear.shaft_stiffness),
         real!("damping_ratio", 43, None, None, [1e-4, 0.99], "modal damping ratio of every mode", |p| p.damping_ratio),
         real!("mesh.half_backlash", 60, M, UM, [0.0, 1e-3], "half the clearance between the flanks, b", |p| p.half_backlash),
-        Param { name: "mesh.contact_model", vr: 61, kind: ParamKind::ContactModel, unit: None, display: None, min: 1.0, max: 2.0, description: "contact law of a tooth pair" },
+        Param {
+            name: "mesh.contact_model",
+            vr: 61,
+            kind: ParamKind::ContactModel,
+            unit: None,
+            display: None,
+            min: CONTACT_MODELS.iter().map(|r| r.1 .1).min().unwrap_or(1) as f64,
+            max: CONTACT_MODELS.iter().map(|r| r.1 .1).max().unwrap_or(1) as f64,
+            description: "contact law of a tooth pair (docs/model.md §5)",
+        },
+        Param {
+            name: "mesh.corner_contact",
+            vr: 69,
+            kind: ParamKind::Boolean(|p| p.corner_contact, |p, v| p.corner_contact = v),
+            unit: None,
+            display: None,
+            min: 0.0,
+            max: 1.0,
+            description: "tip-corner contact outside the path of contact (unilateral law; docs/model.md §5.1)",
+        },
         int!("pinion.grade", 62, [1.0, 12.0], "DIN 3962 precision grade of the pinion", |p| p.pinion.grade, u32),
         int!("gear.grade", 63, [1.0, 12.0], "DIN 3962 precision grade of the gear", |p| p.gear.grade, u32),
         real!("pinion.profile_cycles", 64, None, None, [0.0, 50.0], "nominal sine cycles of the pinion profile form deviation", |p| p.pinion.profile_cycles),
@@ -142,6 +151,16 @@ pub fn parameters() -> Vec<Param> {
             min: 0.0,
             max: 1.0,
             description: "profile deviations on (false: ideal involutes)",
+        },
+        Param {
+            name: "roughness_spline",
+            vr: 70,
+            kind: ParamKind::Boolean(|p| p.roughness_spline, |p, v| p.roughness_spline = v),
+            unit: None,
+            display: None,
+            min: 0.0,
+            max: 1.0,
+            description: "roughness points joined by a natural cubic spline (false: straight lines, with slope jumps)",
         },
         real!("fault.diameter", 80, M, MM, [0.0, 0.1], "diameter d of the cylindrical cut in the driven gear (0: healthy)", |p| p.fault_diameter),
         int!("fault.tooth", 81, [0.0, 999.0], "faulty gear tooth (teeth numbered in the order they enter the mesh)", |p| p.fault_tooth, u32),
@@ -222,6 +241,7 @@ pub fn outputs() -> Vec<Reading> {
         Reading { name: "mesh.pairs_in_contact", vr: 219, kind: ReadKind::Integer(|o| o.mesh_pairs_in_contact as i32), unit: None, display: None, description: "number of tooth pairs touching" },
         Reading { name: "mesh.in_contact", vr: 220, kind: ReadKind::Boolean(|o| o.mesh_in_contact), unit: None, display: None, description: "any tooth pair touching" },
         out!("fault.displacement_error", 221, M, UM, "displacement error of the faulty pair now (0 out of mesh)", |o| o.fault_displacement_error),
+        out!("fault.contact_angle", 228, Some("rad"), Some("deg"), "geometric contact angle of the faulty pair (alpha out of mesh or healthy)", |o| o.fault_contact_angle),
         out!("pinion.angle", 222, Some("rad"), Some("deg"), "accumulated pinion angle", |o| o.pinion_angle),
         out!("pinion.speed", 223, Some("rad/s"), Some("rpm"), "pinion speed", |o| o.pinion_speed),
         out!("gear.angle", 224, Some("rad"), Some("deg"), "accumulated gear angle", |o| o.gear_angle),
@@ -270,7 +290,7 @@ pub static INFO: ModelInfo = ModelInfo {
         ("logAll", "every call of note: instantiation, initialisation"),
     ],
     units: UNITS,
-    enum_types: &[EnumType { name: "ContactModel", items: CONTACT_MODELS }],
+    enum_types: &[EnumType { name: "ContactModel", items: &CONTACT_MODEL_ITEMS }],
 };
 
 /// The table rows: inputs, parameters, calculated parameters, outputs.
@@ -310,7 +330,7 @@ pub fn rows() -> Vec<Variable> {
             ParamKind::Real(get, _) => (VarType::Real, Start::Real(get(&a))),
             ParamKind::Integer(get, _) => (VarType::Integer, Start::Integer(get(&a))),
             ParamKind::Boolean(get, _) => (VarType::Boolean, Start::Boolean(get(&a))),
-            ParamKind::ContactModel => (VarType::Enumeration("ContactModel"), Start::Integer(contact_model_value(a.contact_model))),
+            ParamKind::ContactModel => (VarType::Enumeration("ContactModel"), Start::Integer(a.contact_model.value())),
         };
         let bounded = !matches!(p.kind, ParamKind::Boolean(..));
         v.push(Variable {

@@ -1,40 +1,114 @@
-//! Mesh force (MODEL §5): the contact law of each tooth pair, and the implicit solve of the mesh
-//! force at the end of a step.
+//! Mesh force (docs/model.md §5, §5.1): the contact law of each tooth pair, and the implicit solve
+//! of the mesh force at the end of a step.
 //!
-//! All healthy pairs act along the nominal line of action, so their approach is one number y1.
-//! During its passage the faulty pair's drive flank pushes along a turned line (contact angle psi,
-//! gear arm R_g): its approach is y2. So a step solves at most two scalar unknowns.
+//! Every pair pushes along one of at most `MAX_DIRS` contact normals, each with its own approach
+//! y_d (the bodies' approach projected on that normal):
+//! - `NOMINAL`: the line of action, shared by every healthy pair inside the path (and by every
+//!   back-flank contact);
+//! - `FAULT`: the faulty pair's turned line during its passage (§4.2);
+//! - `APPROACH`, `RECESS`: a corner pair before A or after E (§5.1).
+//!
+//! So a step solves at most four scalar unknowns, whatever the number of pairs.
 
 use serde::{Deserialize, Serialize};
 
 use super::parameters::ContactModel;
 use super::tooth_fault::NO_CONTACT;
 
-/// One pair inside the path of contact at the current time.
+pub const MAX_DIRS: usize = 4;
+pub const NOMINAL: usize = 0;
+pub const FAULT: usize = 1;
+pub const APPROACH: usize = 2;
+pub const RECESS: usize = 3;
+
+/// Where a pair touches: which geometry decides its compression.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PairKind {
+    /// Inside the path of contact: involute on involute.
+    #[default]
+    Path,
+    /// Before A: the gear's tip corner against the pinion flank.
+    ApproachCorner,
+    /// After E: the pinion's tip corner against the gear flank.
+    RecessCorner,
+}
+
+/// The linear piece of the contact law a pair is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Piece {
+    Open = 0,
+    Drive = 1,
+    Back = 2,
+}
+
+impl Piece {
+    fn from_bits(b: u32) -> Piece {
+        match b & 3 {
+            1 => Piece::Drive,
+            2 => Piece::Back,
+            _ => Piece::Open,
+        }
+    }
+}
+
+/// One pair that can touch at the current mesh position.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Pair {
+    pub kind: PairKind,
+    /// Contact normal the drive flank pushes along (NOMINAL, FAULT, APPROACH or RECESS).
+    pub dir: usize,
     pub stiffness: f64,
-    /// Profile deviation of the pair along the line of action, e_pinion + e_gear, m.
+    /// Profile deviation of the pair along its normal, e_pinion + e_gear, m (at the profile ends
+    /// for a corner pair).
     pub profile_error: f64,
-    /// Fault displacement error (<= 0, or NO_CONTACT); 0 for healthy pairs.
-    pub fault_error: f64,
-    /// True while the fault acts on this pair: its drive flank then uses y2.
-    pub faulty: bool,
+    /// Geometric offset of the drive flank: the fault's displacement error (<= 0), minus the
+    /// corner gap, or NO_CONTACT where nothing can be touched; 0 for a healthy path pair.
+    pub offset: f64,
+}
+
+impl Pair {
+    /// Whether the drive flank can touch at all.
+    #[inline]
+    pub fn reachable(&self) -> bool {
+        self.offset != NO_CONTACT
+    }
+
+    /// Drive-flank compression at the approaches y.
+    #[inline]
+    pub fn drive_compression(&self, y: &[f64; MAX_DIRS]) -> f64 {
+        y[self.dir] + self.profile_error + self.offset
+    }
+
+    /// Back-flank compression (negative when touching): only inside the path, along the line of
+    /// action; the fault is on the drive flank only, so it never opens the back.
+    #[inline]
+    pub fn back_compression(&self, y: &[f64; MAX_DIRS], clearance: f64) -> Option<f64> {
+        (self.kind == PairKind::Path).then(|| y[NOMINAL] + self.profile_error + clearance)
+    }
 }
 
 /// Forces of the pairs at given approaches.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeshEval {
-    /// Sum of pair forces along the nominal line (drive positive, back flank negative), N.
-    pub nominal_force: f64,
-    /// Drive-flank force of the faulty pair along its turned line, N.
-    pub fault_force: f64,
-    /// d(nominal_force)/d(y1) and d(fault_force)/d(y2): the stiffness of the touching pairs.
-    pub slope_nominal: f64,
-    pub slope_fault: f64,
+    /// Sum of pair forces along each normal (drive positive, back flank negative), N.
+    pub force: [f64; MAX_DIRS],
+    /// d(force_d)/d(y_d): the stiffness of the pairs touching along each normal.
+    pub slope: [f64; MAX_DIRS],
     pub pairs_in_contact: u32,
-    /// Which linear piece each pair is on (drive, none, back; two bits per pair), for Newton.
+    /// Which piece each pair slot is on (two bits per slot), for Newton and event location.
     pub pieces: u32,
+}
+
+impl MeshEval {
+    pub fn piece(&self, slot: usize) -> Piece {
+        Piece::from_bits(self.pieces >> (2 * slot))
+    }
+    pub fn total_force(&self) -> f64 {
+        self.force.iter().sum()
+    }
+    pub fn total_slope(&self) -> f64 {
+        self.slope.iter().sum()
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -45,135 +119,221 @@ pub struct ContactLaw {
 }
 
 impl ContactLaw {
-    /// Drive and back flank of a pair, unilateral: force and slope for drive compression `c` and
-    /// back compression `c_back` (the fault is on the drive flank only, so it never opens the back).
+    /// Force of one pair on its normal (drive positive), its slope and its piece.
     #[inline]
-    fn unilateral(k: f64, c: f64, c_back: f64) -> (f64, f64, u32) {
-        if c > 0.0 {
-            (k * c, k, 1)
-        } else if c_back < 0.0 {
-            (k * c_back, k, 2)
-        } else {
-            (0.0, 0.0, 0)
+    pub fn pair_force(&self, p: &Pair, y: &[f64; MAX_DIRS]) -> (f64, f64, Piece) {
+        match self.model {
+            ContactModel::Unilateral => {
+                if p.reachable() {
+                    let c = p.drive_compression(y);
+                    if c > 0.0 {
+                        return (p.stiffness * c, p.stiffness, Piece::Drive);
+                    }
+                }
+                match p.back_compression(y, self.clearance) {
+                    Some(cb) if cb < 0.0 => (p.stiffness * cb, p.stiffness, Piece::Back),
+                    _ => (0.0, 0.0, Piece::Open),
+                }
+            }
+            ContactModel::Linear => {
+                if p.reachable() && p.kind == PairKind::Path {
+                    (p.stiffness * p.drive_compression(y), p.stiffness, Piece::Drive)
+                } else {
+                    (0.0, 0.0, Piece::Open)
+                }
+            }
         }
     }
 
-    pub fn evaluate(&self, pairs: &[Pair], y1: f64, y2: f64) -> MeshEval {
+    /// The normal a pair's force acts along on a given piece (back-flank: the line of action).
+    #[inline]
+    fn force_dir(p: &Pair, piece: Piece) -> usize {
+        if piece == Piece::Back {
+            NOMINAL
+        } else {
+            p.dir
+        }
+    }
+
+    pub fn evaluate(&self, pairs: &[Pair], y: &[f64; MAX_DIRS]) -> MeshEval {
         let mut m = MeshEval::default();
         for (i, p) in pairs.iter().enumerate() {
-            let e = p.profile_error;
-            let cut = p.fault_error == NO_CONTACT;
-            let fe = if cut { 0.0 } else { p.fault_error };
-            let y_drive = if p.faulty { y2 } else { y1 };
-            let piece;
-            match self.model {
-                ContactModel::Unilateral => {
-                    let c = if cut { f64::NEG_INFINITY } else { y_drive + e + fe };
-                    let c_back = y1 + e + self.clearance;
-                    let (f, k, pc) = Self::unilateral(p.stiffness, c, c_back);
-                    piece = pc;
-                    if pc == 1 && p.faulty {
-                        m.fault_force += f;
-                        m.slope_fault += k;
-                    } else if pc != 0 {
-                        m.nominal_force += f;
-                        m.slope_nominal += k;
-                    }
-                }
-                ContactModel::Linear => {
-                    piece = 1;
-                    if !cut {
-                        let f = p.stiffness * (y_drive + e + fe);
-                        if p.faulty {
-                            m.fault_force += f;
-                            m.slope_fault += p.stiffness;
-                        } else {
-                            m.nominal_force += f;
-                            m.slope_nominal += p.stiffness;
-                        }
-                    }
-                }
-            }
-            if piece != 0 && !(cut && self.model == ContactModel::Linear) {
+            let (f, k, piece) = self.pair_force(p, y);
+            if piece != Piece::Open {
+                let d = Self::force_dir(p, piece);
+                m.force[d] += f;
+                m.slope[d] += k;
                 m.pairs_in_contact += 1;
             }
-            m.pieces |= piece << (2 * i);
+            m.pieces |= (piece as u32) << (2 * i);
         }
         m
+    }
+
+    /// The compression whose sign change moves a pair between two pieces, for event location:
+    /// the drive compression between Open and Drive, the back one between Open and Back.
+    pub fn switching_compression(&self, p: &Pair, y: &[f64; MAX_DIRS], from: Piece, to: Piece) -> Option<f64> {
+        if self.model != ContactModel::Unilateral || from == to {
+            return None;
+        }
+        if (from == Piece::Drive) != (to == Piece::Drive) {
+            return p.reachable().then(|| p.drive_compression(y));
+        }
+        p.back_compression(y, self.clearance)
     }
 }
 
 /// The step's linear relation between the end-of-step approaches and the departure forces:
-/// `y = y_free + A P`, with P1 = k_mean y1 - nominal_force (the mean-stiffness spring is in the
-/// modes) and P2 = -fault_force. A is symmetric.
-#[derive(Clone, Copy, Debug)]
+/// `y = y_free + A P`, with P_0 = k_mean y_0 - force_0 (the mean-stiffness spring is in the modes)
+/// and P_d = -force_d on the other normals. A is symmetric; only the `present` normals are solved.
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Coupling {
-    pub y1_free: f64,
-    pub y2_free: f64,
-    pub a11: f64,
-    pub a12: f64,
-    pub a22: f64,
+    pub y_free: [f64; MAX_DIRS],
+    pub a: [[f64; MAX_DIRS]; MAX_DIRS],
     pub k_mean: f64,
+    pub present: [bool; MAX_DIRS],
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
-    pub y1: f64,
-    pub y2: f64,
-    pub p1: f64,
-    pub p2: f64,
+    pub y: [f64; MAX_DIRS],
+    pub p: [f64; MAX_DIRS],
     pub eval: MeshEval,
 }
 
+impl Coupling {
+    fn departure(&self, y: &[f64; MAX_DIRS], ev: &MeshEval) -> [f64; MAX_DIRS] {
+        let mut p = [0.0; MAX_DIRS];
+        for d in 0..MAX_DIRS {
+            if self.present[d] {
+                p[d] = if d == NOMINAL { self.k_mean * y[d] - ev.force[d] } else { -ev.force[d] };
+            }
+        }
+        p
+    }
+
+    fn residual(&self, y: &[f64; MAX_DIRS], p: &[f64; MAX_DIRS]) -> [f64; MAX_DIRS] {
+        let mut r = [0.0; MAX_DIRS];
+        for d in 0..MAX_DIRS {
+            if self.present[d] {
+                r[d] = y[d] - self.y_free[d] - (0..MAX_DIRS).map(|e| self.a[d][e] * p[e]).sum::<f64>();
+            }
+        }
+        r
+    }
+
+    /// dP_d/dy_d on the current pieces.
+    fn slope(&self, ev: &MeshEval, d: usize) -> f64 {
+        if d == NOMINAL {
+            self.k_mean - ev.slope[d]
+        } else {
+            -ev.slope[d]
+        }
+    }
+}
+
+/// Solve `J x = r` for the present normals by Gaussian elimination with partial pivoting.
+fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], present: &[bool; MAX_DIRS]) -> [f64; MAX_DIRS] {
+    let idx: Vec<usize> = (0..MAX_DIRS).filter(|&d| present[d]).collect();
+    let n = idx.len();
+    for c in 0..n {
+        let piv = (c..n).max_by(|&x, &y| j[idx[x]][idx[c]].abs().total_cmp(&j[idx[y]][idx[c]].abs())).unwrap();
+        if piv != c {
+            j.swap(idx[piv], idx[c]);
+            r.swap(idx[piv], idx[c]);
+        }
+        let d = j[idx[c]][idx[c]];
+        for row in c + 1..n {
+            let f = j[idx[row]][idx[c]] / d;
+            for col in c..n {
+                j[idx[row]][idx[col]] -= f * j[idx[c]][idx[col]];
+            }
+            r[idx[row]] -= f * r[idx[c]];
+        }
+    }
+    let mut x = [0.0; MAX_DIRS];
+    for c in (0..n).rev() {
+        let mut s = r[idx[c]];
+        for col in c + 1..n {
+            s -= j[idx[c]][idx[col]] * x[idx[col]];
+        }
+        x[idx[c]] = s / j[idx[c]][idx[c]];
+    }
+    x
+}
+
 /// Solve `y = y_free + A P(y)`. P is piecewise linear, so Newton is exact once the pieces stop
-/// changing; `two_d` is false when no faulty pair acts (then y2 is unused).
-pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling, two_d: bool) -> Solution {
-    let residual = |y1: f64, y2: f64| {
-        let ev = law.evaluate(pairs, y1, y2);
-        let p1 = c.k_mean * y1 - ev.nominal_force;
-        let p2 = -ev.fault_force;
-        let r1 = y1 - c.y1_free - c.a11 * p1 - c.a12 * p2;
-        let r2 = if two_d { y2 - c.y2_free - c.a12 * p1 - c.a22 * p2 } else { 0.0 };
-        (r1, r2, p1, p2, ev)
-    };
-    let (mut y1, mut y2) = (c.y1_free, if two_d { c.y2_free } else { 0.0 });
+/// changing.
+pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
+    let mut y = c.y_free;
     for _ in 0..40 {
-        let (r1, r2, _, _, ev) = residual(y1, y2);
-        let d1 = c.k_mean - ev.slope_nominal;
-        let d2 = -ev.slope_fault;
-        let (n1, n2) = if two_d {
-            let (j11, j12, j21, j22) = (1.0 - c.a11 * d1, -c.a12 * d2, -c.a12 * d1, 1.0 - c.a22 * d2);
-            let det = j11 * j22 - j12 * j21;
-            (y1 - (j22 * r1 - j12 * r2) / det, y2 - (j11 * r2 - j21 * r1) / det)
-        } else {
-            (y1 - r1 / (1.0 - c.a11 * d1), y2)
-        };
-        let next = law.evaluate(pairs, n1, n2);
-        if next.pieces == ev.pieces || (r1 == 0.0 && r2 == 0.0) {
-            let (p1, p2) = (c.k_mean * n1 - next.nominal_force, -next.fault_force);
-            return Solution { y1: n1, y2: n2, p1, p2, eval: next };
+        let ev = law.evaluate(pairs, &y);
+        let p = c.departure(&y, &ev);
+        let mut r = c.residual(&y, &p);
+        if r.iter().all(|&x| x == 0.0) {
+            return Solution { y, p, eval: ev };
         }
-        y1 = n1;
-        y2 = n2;
+        let mut j = [[0.0; MAX_DIRS]; MAX_DIRS];
+        for d in 0..MAX_DIRS {
+            for e in 0..MAX_DIRS {
+                if c.present[d] && c.present[e] {
+                    j[d][e] = (d == e) as u8 as f64 - c.a[d][e] * c.slope(&ev, e);
+                }
+            }
+        }
+        let dx = solve_small(&mut j, &mut r, &c.present);
+        let mut next = y;
+        for d in 0..MAX_DIRS {
+            next[d] -= dx[d];
+        }
+        let nev = law.evaluate(pairs, &next);
+        if nev.pieces == ev.pieces {
+            let p = c.departure(&next, &nev);
+            return Solution { y: next, p, eval: nev };
+        }
+        y = next;
     }
-    // Newton cycled between pieces (never seen at the default step): bisection on y1 with y2 tied
-    // to its free value. R1 increases with y1 whenever a11 k_mean < 1, true for any stable step.
-    let f = |y1: f64| residual(y1, y2).0;
-    let (mut lo, mut hi) = (c.y1_free - 1e-3, c.y1_free + 1e-3);
-    while f(lo) > 0.0 {
-        lo -= 1e-3;
-    }
-    while f(hi) < 0.0 {
-        hi += 1e-3;
-    }
+    // Newton cycled between pieces (rare): nonlinear Gauss-Seidel, each normal's residual solved
+    // by bisection with the others held. R_d grows with y_d (for the line of action whenever
+    // a_00 k_mean < 1, true for any stable step), and the coupling between normals is weak.
     for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            hi = mid
-        } else {
-            lo = mid
+        let before = y;
+        for d in (0..MAX_DIRS).filter(|&d| c.present[d]) {
+            let f = |v: f64, y: &[f64; MAX_DIRS]| {
+                let mut t = *y;
+                t[d] = v;
+                let ev = law.evaluate(pairs, &t);
+                c.residual(&t, &c.departure(&t, &ev))[d]
+            };
+            let (mut lo, mut hi) = (y[d] - 1e-4, y[d] + 1e-4);
+            let mut grow = 1e-4;
+            while f(lo, &y) > 0.0 && grow < 1.0 {
+                grow *= 2.0;
+                lo -= grow;
+            }
+            grow = 1e-4;
+            while f(hi, &y) < 0.0 && grow < 1.0 {
+                grow *= 2.0;
+                hi += grow;
+            }
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if mid == lo || mid == hi {
+                    break;
+                }
+                if f(mid, &y) > 0.0 {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            y[d] = hi;
+        }
+        if y == before {
+            break;
         }
     }
-    let (_, _, p1, p2, ev) = residual(hi, y2);
-    Solution { y1: hi, y2, p1, p2, eval: ev }
+    let ev = law.evaluate(pairs, &y);
+    let p = c.departure(&y, &ev);
+    Solution { y, p, eval: ev }
 }

@@ -9,6 +9,7 @@ pub use mesh_stiffness::MeshStiffness;
 pub use parameters::{ContactModel, GearParameters, ParameterError, Parameters};
 pub mod profile_deviation;
 pub mod tooth_fault;
+pub mod corner_contact;
 pub use profile_deviation::ProfileDeviations;
 pub use tooth_fault::ToothFault;
 pub mod modal_step;

@@ -3,13 +3,52 @@
 
 use std::fmt;
 
-/// Contact law of a tooth pair (MODEL §5).
+/// Contact law of a tooth pair (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ContactModel {
     /// Drive-flank contact, clearance 2b, back-flank contact (the paper).
     Unilateral,
     /// `k c` for any sign of c, no backlash (the paper group's published simplification).
     Linear,
+}
+
+/// The one table of contact laws: each law with its (name, value, description). The FMU's
+/// enumeration type and its decoding, the parameters and the study all read it, so a law is
+/// added in one row (and one match arm of the contact law).
+pub const CONTACT_MODELS: [(ContactModel, (&str, i32, &str)); 2] = [
+    (ContactModel::Unilateral, ("unilateral", 1, "drive-flank contact, clearance 2b, back-flank contact; tip corners outside the path with mesh.corner_contact (the default)")),
+    (ContactModel::Linear, ("linear", 2, "k c for any sign, no backlash: the paper group's published simplification (pairs can pull)")),
+];
+
+/// The (name, value, description) items of `CONTACT_MODELS`, as an enumeration type lists them.
+pub const CONTACT_MODEL_ITEMS: [(&str, i32, &str); CONTACT_MODELS.len()] = {
+    let mut out = [("", 0, ""); CONTACT_MODELS.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = CONTACT_MODELS[i].1;
+        i += 1;
+    }
+    out
+};
+
+impl ContactModel {
+    fn item(self) -> (&'static str, i32, &'static str) {
+        CONTACT_MODELS.iter().find(|r| r.0 == self).expect("every law has a row").1
+    }
+    /// The law's value in the FMU's enumeration.
+    pub fn value(self) -> i32 {
+        self.item().1
+    }
+    pub fn name(self) -> &'static str {
+        self.item().0
+    }
+    /// The law of an enumeration value; an unknown value is an error naming the allowed ones.
+    pub fn from_value(v: i32) -> Result<Self, ParameterError> {
+        CONTACT_MODELS.iter().find(|r| r.1 .1 == v).map(|r| r.0).ok_or_else(|| {
+            let items: Vec<String> = CONTACT_MODEL_ITEMS.iter().map(|r| format!("{} = {}", r.1, r.0)).collect();
+            ParameterError::new("mesh.contact_model", v as f64, items.join(", "), "unknown contact law")
+        })
+    }
 }
 
 /// Parameters of one gear (pinion or gear).
@@ -53,9 +92,13 @@ pub struct Parameters {
     pub damping_ratio: f64,
     pub half_backlash: f64,
     pub contact_model: ContactModel,
+    /// Contact of tip corners outside the path of contact (docs/model.md §5.1); unilateral only.
+    pub corner_contact: bool,
     pub profile_scatter: f64,
     pub roughness_points: u32,
     pub profile_errors: bool,
+    /// Roughness points joined by a natural cubic spline (true) or straight lines (false).
+    pub roughness_spline: bool,
     pub fault_diameter: f64,
     pub fault_tooth: u32,
     pub fault_center_offset: f64,
@@ -105,9 +148,11 @@ impl Parameters {
             damping_ratio: 0.05,
             half_backlash: 50e-6,
             contact_model: ContactModel::Unilateral,
+            corner_contact: true,
             profile_scatter: 0.10,
             roughness_points: 50,
             profile_errors: true,
+            roughness_spline: true,
             fault_diameter: 0.0,
             fault_tooth: 0,
             fault_center_offset: 0.0,

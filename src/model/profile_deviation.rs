@@ -42,17 +42,56 @@ pub struct ToothProfile {
     pub err: f64,
     /// Unit-standard-deviation roughness at equally spaced u from 0 to 1.
     pub roughness: Vec<f64>,
+    /// Second derivatives of the natural cubic spline through `roughness` (in units of the node
+    /// spacing); empty for straight-line joins.
+    pub curvature: Vec<f64>,
+}
+
+/// Second derivatives (per node spacing squared) of the natural cubic spline through equally
+/// spaced values: the tridiagonal system `m[i-1] + 4 m[i] + m[i+1] = 6 (y[i+1] - 2 y[i] + y[i-1])`
+/// with m = 0 at both ends, solved by the Thomas algorithm.
+pub fn natural_spline_curvature(y: &[f64]) -> Vec<f64> {
+    let n = y.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    let inner = n - 2;
+    let mut c = vec![0.0; inner];
+    let mut d = vec![0.0; inner];
+    for k in 0..inner {
+        let i = k + 1;
+        let rhs = 6.0 * (y[i + 1] - 2.0 * y[i] + y[i - 1]);
+        let (sub, diag) = if k == 0 { (0.0, 4.0) } else { (1.0, 4.0 - c[k - 1]) };
+        c[k] = 1.0 / diag;
+        d[k] = (rhs - sub * if k == 0 { 0.0 } else { d[k - 1] }) / diag;
+    }
+    for k in (0..inner).rev() {
+        let next = if k + 1 < inner { m[k + 2] } else { 0.0 };
+        m[k + 1] = d[k] - c[k] * next;
+    }
+    m
 }
 
 impl ToothProfile {
-    /// Deviation at normalised roll distance u in [0, 1], m (exact, not tabulated).
-    pub fn deviation(&self, u: f64) -> f64 {
+    /// Roughness r(u): the natural cubic spline through the points, or straight lines between them.
+    pub fn roughness_at(&self, u: f64) -> f64 {
         let n = self.roughness.len();
         let x = u.clamp(0.0, 1.0) * (n - 1) as f64;
         let i = (x as usize).min(n - 2);
         let f = x - i as f64;
-        let r = self.roughness[i] + (self.roughness[i + 1] - self.roughness[i]) * f;
-        self.f_ha * u + 0.5 * self.f_f * (2.0 * PI * self.cycles * u + self.phase).sin() + self.err * r
+        let (y0, y1) = (self.roughness[i], self.roughness[i + 1]);
+        let linear = y0 + (y1 - y0) * f;
+        if self.curvature.is_empty() {
+            return linear;
+        }
+        let (m0, m1) = (self.curvature[i], self.curvature[i + 1]);
+        linear - f * (1.0 - f) / 6.0 * ((2.0 - f) * m0 + (1.0 + f) * m1)
+    }
+
+    /// Deviation at normalised roll distance u in [0, 1], m (exact, not tabulated).
+    pub fn deviation(&self, u: f64) -> f64 {
+        self.f_ha * u + 0.5 * self.f_f * (2.0 * PI * self.cycles * u + self.phase).sin() + self.err * self.roughness_at(u)
     }
 }
 
@@ -83,8 +122,9 @@ pub struct ProfileDeviations {
     enabled: bool,
 }
 
-/// Table resolution per roughness interval: roughness kinks fall on nodes, so only the sine term
-/// is interpolated (error below 1 nm for n <= 4 at 1024 intervals).
+/// Table resolution per roughness interval: nodes fall on the roughness points (where straight
+/// joins have their kinks), and at 1024 or more intervals the linear lookup of the spline and the
+/// sine term is off by under 1 nm.
 fn table_points(roughness_points: usize) -> usize {
     let intervals = roughness_points - 1;
     intervals * 1024usize.div_ceil(intervals) + 1
@@ -102,9 +142,10 @@ impl ProfileDeviations {
                     let f_f = rng.around(nom.f_f, p.profile_scatter);
                     let cycles = rng.around(g.profile_cycles, p.profile_scatter);
                     let phase = -PI + 2.0 * PI * rng.uniform();
-                    let roughness =
+                    let roughness: Vec<f64> =
                         (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.uniform() - 1.0)).collect();
-                    ToothProfile { f_ha, f_f, cycles, phase, err: nom.err, roughness }
+                    let curvature = if p.roughness_spline { natural_spline_curvature(&roughness) } else { vec![] };
+                    ToothProfile { f_ha, f_f, cycles, phase, err: nom.err, roughness, curvature }
                 })
                 .collect()
         };

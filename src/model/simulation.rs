@@ -11,7 +11,8 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::geometry::Geometry;
-use super::mesh_force::{self, ContactLaw, Coupling, Pair, Solution};
+use super::corner_contact::CornerContact;
+use super::mesh_force::{self, ContactLaw, Coupling, Pair, PairKind, Piece, Solution, APPROACH, FAULT, MAX_DIRS, NOMINAL, RECESS};
 use super::mesh_stiffness::MeshStiffness;
 use super::modal_step::StepCoefficients;
 use super::parameters::{check_ranges, ParameterError, Parameters};
@@ -57,6 +58,8 @@ pub struct Outputs {
     pub mesh_in_contact: bool,
     /// Displacement error of the faulty pair now (0 when it is out of mesh or healthy), m.
     pub fault_displacement_error: f64,
+    /// Geometric contact angle of the faulty pair (alpha when it is out of mesh or healthy), rad.
+    pub fault_contact_angle: f64,
     pub pinion_angle: f64,
     pub pinion_speed: f64,
     pub gear_angle: f64,
@@ -107,13 +110,66 @@ pub struct State {
     pub fault_error: f64,
 }
 
-/// Most pairs inside the path of contact at once (contact ratio below 3 for spur gears).
-const MAX_PAIRS: usize = 4;
+/// Most pairs that can touch at once: one before A, up to three inside the path (contact ratio
+/// below 3 for spur gears), and those after E within one base pitch.
+pub const MAX_PAIRS: usize = 6;
+
+/// A contact normal: its angle to the pitch-circle tangent and its arms about both centres.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Normal {
+    pub angle: f64,
+    pub pinion_arm: f64,
+    pub gear_arm: f64,
+}
+
+/// Everything the contact law needs at one mesh position. Slot i holds the pair m = i - 1 base
+/// pitches older than the newest pair inside the path, so slots shift with the mesh index exactly
+/// as the pairs do; an empty slot holds a pair that never touches.
+#[derive(Clone, Copy, Debug)]
+struct MeshPosition {
+    pairs: [Pair; MAX_PAIRS],
+    rolls: [f64; MAX_PAIRS],
+    n: usize,
+    normals: [Normal; MAX_DIRS],
+    present: [bool; MAX_DIRS],
+    fault_angle: f64,
+    fault_error: f64,
+}
+
+const EMPTY: Pair = Pair { kind: PairKind::ApproachCorner, dir: APPROACH, stiffness: 0.0, profile_error: 0.0, offset: NO_CONTACT };
+
+/// Zone of a pair at travel-space position x = s - s_start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Zone {
+    Outside,
+    Approach,
+    Path,
+    Recess,
+}
+
+/// One pair as the tests and users inspect it: where it is, how it touches and what it carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairReport {
+    pub kind: PairKind,
+    /// Pinion roll distance of the pair's (virtual) contact point on the line of action, m.
+    pub roll: f64,
+    /// Gradient of the drive-flank approach with respect to the 13 DOFs (its contact normal).
+    pub direction: Vec13,
+    pub stiffness: f64,
+    /// Constant part of the drive compression: profile errors + fault error - corner gap, m;
+    /// None where the drive flank cannot touch (cut away).
+    pub drive_offset: Option<f64>,
+    /// Constant part of the back compression (profile errors + 2b) for pairs inside the path.
+    pub back_offset: Option<f64>,
+    /// Force now, positive pushing on the drive flank, negative pushing on the back flank, N.
+    pub force: f64,
+    pub piece: Piece,
+}
 
 struct StepCache {
     h: f64,
     coeff: [StepCoefficients; NDOF],
-    a11: f64,
+    a00: f64,
 }
 
 /// A step is split at most this many times at its contact or pair-change events.
@@ -125,20 +181,21 @@ pub struct Simulation {
     stiffness: MeshStiffness,
     profiles: ProfileDeviations,
     fault: Option<ToothFault>,
+    corner: Option<CornerContact>,
     system: System,
     law: ContactLaw,
     ratio: f64,
     // Per active mode: participation in the nominal mesh direction, the brake torque, the
-    // motor-speed jump, and rows of the physical DOFs the outputs and the faulty direction need.
+    // motor-speed jump, and rows of the physical DOFs the outputs and the other normals need.
     modes: Vec<usize>,
     b_nom: Vec<f64>,
     b_brake: Vec<f64>,
     b_speed: Vec<f64>,
     rows: [Vec<f64>; NDOF],
     cache: Option<StepCache>,
-    /// Travel (modulo the base pitch) at which the oldest pair leaves the path: a pair-change
-    /// threshold, with 0 (a pair enters).
-    exit_travel: f64,
+    /// Zone boundaries in travel space (s - s_start): corner reach before A, the path, corner
+    /// reach after E. Without corner contact the outer two equal the inner two.
+    bounds: [f64; 4],
     state: State,
 }
 
@@ -157,12 +214,21 @@ impl Simulation {
             }
         }
         let geo = Geometry::new(&params)?;
-        let exit_travel = geo.length - geo.base_pitch * (geo.length / geo.base_pitch).floor();
         let fault = ToothFault::new(&params, &geo)?;
         let stiffness = MeshStiffness::new(&params, &geo);
         let profiles = ProfileDeviations::new(&params);
         let system = System::new(&params, &geo, stiffness.mean);
         let ratio = params.pinion.teeth as f64 / params.gear.teeth as f64;
+        let law = ContactLaw { model: params.contact_model, clearance: 2.0 * params.half_backlash };
+        // Corner contact belongs to the unilateral law; the linear law has no contact loss to limit.
+        let corner = (params.corner_contact && law.model == super::parameters::ContactModel::Unilateral).then(|| {
+            let k = (stiffness.pair.eval(geo.s_start), stiffness.pair.eval(geo.s_end));
+            CornerContact::new(&geo, params.module, params.dedendum_coefficient, params.fillet_radius_coefficient, k, fault.as_ref())
+        });
+        let bounds = match &corner {
+            Some(c) => [-c.approach.reach(), 0.0, geo.length, geo.length + c.recess.reach()],
+            None => [0.0, 0.0, geo.length, geo.length],
+        };
         let modes = system.active.clone();
         let col = |f: &dyn Fn(usize) -> f64| modes.iter().map(|&i| f(i)).collect::<Vec<_>>();
         let phi = &system.modes;
@@ -175,7 +241,6 @@ impl Simulation {
                 + ratio * (system.mass[GEAR_ROT] * phi[(GEAR_ROT, i)] + system.mass[BRAKE_ROT] * phi[(BRAKE_ROT, i)])
         });
         let rows = std::array::from_fn(|d| col(&|i| phi[(d, i)]));
-        let law = ContactLaw { model: params.contact_model, clearance: 2.0 * params.half_backlash };
         let state = State {
             time: 0.0,
             motor_angle: 0.0,
@@ -195,6 +260,7 @@ impl Simulation {
             stiffness,
             profiles,
             fault,
+            corner,
             system,
             law,
             ratio,
@@ -204,7 +270,7 @@ impl Simulation {
             b_speed,
             rows,
             cache: None,
-            exit_travel,
+            bounds,
             state,
         };
         sim.static_equilibrium();
@@ -226,6 +292,10 @@ impl Simulation {
     pub fn tooth_fault(&self) -> Option<&ToothFault> {
         self.fault.as_ref()
     }
+    /// Corner-contact tables (None with `corner_contact` off or the linear law).
+    pub fn corner_contact(&self) -> Option<&CornerContact> {
+        self.corner.as_ref()
+    }
     pub fn system(&self) -> &System {
         &self.system
     }
@@ -240,92 +310,147 @@ impl Simulation {
         self.state = s;
     }
 
-    /// Pairs inside the path of contact for a mesh travel, with the faulty pair's direction.
-    /// Returns (pairs, count, fault angle, fault arm, fault error, faulty pair active).
-    fn pairs_at(&self, index: i64, travel: f64) -> ([Pair; MAX_PAIRS], usize, f64, f64, f64, bool) {
+    #[inline]
+    fn zone(&self, x: f64) -> Zone {
+        let b = &self.bounds;
+        if x < b[0] {
+            Zone::Outside
+        } else if x < b[1] {
+            Zone::Approach
+        } else if x <= b[2] {
+            Zone::Path
+        } else if x <= b[3] {
+            Zone::Recess
+        } else {
+            Zone::Outside
+        }
+    }
+
+    /// The pairs that can touch at a mesh travel, with their normals.
+    fn mesh_at(&self, index: i64, travel: f64) -> MeshPosition {
         let geo = &self.geo;
         let (zp, zg) = (self.params.pinion.teeth as i64, self.params.gear.teeth as i64);
-        let mut pairs = [Pair::default(); MAX_PAIRS];
-        let mut n = 0;
-        let (mut psi, mut arm, mut ferr, mut active) = (geo.pressure_angle, geo.gear.base, 0.0, false);
-        let mut m = 0i64;
-        let (mut j, mut k) = (index.rem_euclid(zp), index.rem_euclid(zg));
-        // Membership is decided in travel space, the same arithmetic as the event thresholds.
-        while travel + m as f64 * geo.base_pitch <= geo.length && n < MAX_PAIRS {
-            let s = geo.s_start + travel + m as f64 * geo.base_pitch;
-            // Older pairs hold the previous teeth of both gears.
-            if m > 0 {
-                j = if j == 0 { zp - 1 } else { j - 1 };
-                k = if k == 0 { zg - 1 } else { k - 1 };
-            }
-            let (j, k) = (j as usize, k as usize);
-            let (u_p, u_g) = geo.normalised_roll(s);
-            let mut pair = Pair {
-                stiffness: self.stiffness.pair.eval(s),
-                profile_error: self.profiles.pair_error(j, u_p, k, u_g),
-                fault_error: 0.0,
-                faulty: false,
-            };
-            if let Some(f) = &self.fault {
-                if k as u32 == f.tooth && s >= f.active.0 && s <= f.active.1 {
-                    ferr = f.displacement_error.eval(s);
-                    // Interpolating next to an unreachable grid point: treat as unreachable.
-                    if ferr < -0.5 {
-                        ferr = NO_CONTACT;
-                    }
-                    psi = f.contact_angle.eval(s);
-                    arm = f.gear_arm.eval(s);
-                    pair.fault_error = ferr;
-                    pair.faulty = true;
-                    active = true;
+        let alpha = geo.pressure_angle;
+        let nominal = Normal { angle: alpha, pinion_arm: geo.pinion.base, gear_arm: geo.gear.base };
+        let mut pos = MeshPosition {
+            pairs: [EMPTY; MAX_PAIRS],
+            rolls: [0.0; MAX_PAIRS],
+            n: 0,
+            normals: [nominal; MAX_DIRS],
+            present: [true, false, false, false],
+            fault_angle: alpha,
+            fault_error: 0.0,
+        };
+        for slot in 0..MAX_PAIRS {
+            let m = slot as i64 - 1;
+            // Membership is decided in travel space, the same arithmetic as the event thresholds.
+            let x = travel + m as f64 * geo.base_pitch;
+            let zone = self.zone(x);
+            if zone == Zone::Outside {
+                if x > self.bounds[3] {
+                    break;
                 }
+                pos.n = slot + 1;
+                continue;
             }
-            pairs[n] = pair;
-            n += 1;
-            m += 1;
+            pos.n = slot + 1;
+            let s = geo.s_start + x;
+            pos.rolls[slot] = s;
+            // Older pairs hold the previous teeth of both gears.
+            let (j, k) = ((index - m).rem_euclid(zp) as usize, (index - m).rem_euclid(zg) as usize);
+            let (u_p, u_g) = geo.normalised_roll(s);
+            // Outside the path the corner sits at the profile's end: the tables clamp u to [0, 1].
+            let profile_error = self.profiles.pair_error(j, u_p, k, u_g);
+            let faulty_tooth = self.fault.as_ref().is_some_and(|f| k as u32 == f.tooth);
+            let pair = match zone {
+                Zone::Path => {
+                    let mut pair = Pair { kind: PairKind::Path, dir: NOMINAL, stiffness: self.stiffness.pair.eval(s), profile_error, offset: 0.0 };
+                    if let Some(f) = self.fault.as_ref().filter(|f| faulty_tooth && s >= f.active.0 && s <= f.active.1) {
+                        let mut ferr = f.displacement_error.eval(s);
+                        // Interpolating next to an unreachable grid point: treat as unreachable.
+                        if ferr < -0.5 {
+                            ferr = NO_CONTACT;
+                        }
+                        let psi = f.contact_angle.eval(s);
+                        pos.normals[FAULT] = Normal { angle: psi, pinion_arm: geo.pinion.base, gear_arm: f.gear_arm.eval(s) };
+                        pos.present[FAULT] = true;
+                        pos.fault_angle = psi;
+                        pos.fault_error = ferr;
+                        pair.dir = FAULT;
+                        pair.offset = ferr;
+                    }
+                    pair
+                }
+                Zone::Approach | Zone::Recess => {
+                    let corner = self.corner.as_ref().expect("corner zones exist only with corner contact");
+                    let (side, dir, kind) = if zone == Zone::Approach {
+                        (&corner.approach, APPROACH, PairKind::ApproachCorner)
+                    } else {
+                        (&corner.recess, RECESS, PairKind::RecessCorner)
+                    };
+                    pos.normals[dir] = Normal { angle: side.contact_angle.eval(s), pinion_arm: side.pinion_arm.eval(s), gear_arm: side.gear_arm.eval(s) };
+                    pos.present[dir] = true;
+                    let blocked = faulty_tooth && side.blocked_for_fault(s);
+                    let offset = if blocked { NO_CONTACT } else { -side.gap.eval(s) };
+                    Pair { kind, dir, stiffness: side.stiffness, profile_error, offset }
+                }
+                Zone::Outside => unreachable!(),
+            };
+            pos.pairs[slot] = pair;
         }
-        (pairs, n, psi, arm, ferr, active)
+        pos
     }
 
-    /// Participation of each active mode in the faulty pair's direction.
-    fn fault_participation(&self, psi: f64, arm: f64, out: &mut [f64; NDOF]) {
-        let (s, c) = psi.sin_cos();
-        let rbp = self.geo.pinion.base;
+    /// Participation of each active mode in a contact normal: delta = sin psi (x_p - x_g) +
+    /// cos psi (y_p - y_g) + R_p phi_p - R_g phi_g (the same gradient as `mesh_direction`).
+    fn participation(&self, nrm: &Normal, out: &mut [f64; NDOF]) {
+        let (s, c) = nrm.angle.sin_cos();
         let r = &self.rows;
         for a in 0..self.modes.len() {
-            out[a] = s * (r[PINION_X][a] - r[GEAR_X][a]) + c * (r[PINION_Y][a] - r[GEAR_Y][a]) + rbp * r[PINION_ROT][a]
-                - arm * r[GEAR_ROT][a];
+            out[a] = s * (r[PINION_X][a] - r[GEAR_X][a]) + c * (r[PINION_Y][a] - r[GEAR_Y][a]) + nrm.pinion_arm * r[PINION_ROT][a]
+                - nrm.gear_arm * r[GEAR_ROT][a];
         }
     }
 
-    /// Static equilibrium for the current inputs at the current mesh position (MODEL §6 start).
+    /// Modal participation of every present normal (the nominal one precomputed).
+    fn participations(&self, pos: &MeshPosition) -> [[f64; NDOF]; MAX_DIRS] {
+        let mut c = [[0.0; NDOF]; MAX_DIRS];
+        c[NOMINAL][..self.modes.len()].copy_from_slice(&self.b_nom);
+        for d in 1..MAX_DIRS {
+            if pos.present[d] {
+                self.participation(&pos.normals[d], &mut c[d]);
+            }
+        }
+        c
+    }
+
+    /// Static equilibrium for the current inputs at the current mesh position (docs/model.md §6).
     fn static_equilibrium(&mut self) {
         let na = self.modes.len();
         let w2: Vec<f64> = self.modes.iter().map(|&i| self.system.omega[i].powi(2)).collect();
-        let (pairs, n, psi, arm, ferr, two_d) = self.pairs_at(self.state.mesh_index, self.state.mesh_travel);
-        let mut c = [0.0; NDOF];
-        self.fault_participation(psi, arm, &mut c);
+        let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        let c = self.participations(&pos);
         let tb = self.state.inputs.brake_torque;
-        let mut cp = Coupling { y1_free: 0.0, y2_free: 0.0, a11: 0.0, a12: 0.0, a22: 0.0, k_mean: self.stiffness.mean };
-        for a in 0..na {
-            let ext = self.b_brake[a] * tb / w2[a];
-            cp.y1_free += self.b_nom[a] * ext;
-            cp.y2_free += c[a] * ext;
-            cp.a11 += self.b_nom[a] * self.b_nom[a] / w2[a];
-            cp.a12 += self.b_nom[a] * c[a] / w2[a];
-            cp.a22 += c[a] * c[a] / w2[a];
+        let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            for a in 0..na {
+                cp.y_free[d] += c[d][a] * self.b_brake[a] * tb / w2[a];
+            }
+            for e in (0..MAX_DIRS).filter(|&e| pos.present[e]) {
+                cp.a[d][e] = (0..na).map(|a| c[d][a] * c[e][a] / w2[a]).sum();
+            }
         }
-        let sol = mesh_force::solve(&self.law, &pairs[..n], &cp, two_d);
+        let sol = mesh_force::solve(&self.law, &pos.pairs[..pos.n], &cp);
         let st = &mut self.state;
         for a in 0..na {
-            let fm = self.b_nom[a] * sol.p1 + c[a] * sol.p2;
+            let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
             st.mesh_modal[a] = fm;
             st.eta[a] = (self.b_brake[a] * tb + fm) / w2[a];
             st.eta_dot[a] = 0.0;
         }
         st.solution = sol;
-        st.fault_angle = psi;
-        st.fault_error = ferr;
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
     }
 
     fn fresh_coefficients(&self, h: f64) -> StepCache {
@@ -334,8 +459,8 @@ impl Simulation {
         for (c, &i) in coeff.iter_mut().zip(&self.modes) {
             *c = StepCoefficients::new(self.system.omega[i], zeta, h);
         }
-        let a11 = coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
-        StepCache { h, coeff, a11 }
+        let a00 = coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
+        StepCache { h, coeff, a00 }
     }
 
     fn coefficients(&mut self, h: f64) {
@@ -352,7 +477,7 @@ impl Simulation {
     }
 
     /// `advance`, calling `observe(time, gear angle, vibration.acceleration_y)` after every
-    /// internal step: the sampling an online synchronous average needs (MODEL §9).
+    /// internal step: the sampling an online synchronous average needs (docs/model.md §9).
     pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, observe: impl FnMut(f64, f64, f64)) -> Result<(), SimError> {
         self.advance_inner::<true>(dt, inputs, observe)
     }
@@ -404,11 +529,11 @@ impl Simulation {
         }
     }
 
-    /// One internal step of length h. Mesh-stiffness jumps (a pair entering or leaving the path)
-    /// and contact changes are non-smooth: resolved only to the step grid they would cost O(h)
-    /// impulse errors with a large constant, so the step is split at its first event (kinematic
-    /// events exactly, contact events by linear interpolation of the compression) and the rest
-    /// is stepped again, up to MAX_SPLITS times.
+    /// One internal step of length h. Zone changes (a pair entering or leaving the path or a
+    /// corner reach) and contact changes are non-smooth: resolved only to the step grid they
+    /// would cost O(h) impulse errors with a large constant, so the step is split at its first
+    /// event (kinematic events exactly, contact events by linear interpolation of the
+    /// compression) and the rest is stepped again, up to MAX_SPLITS times.
     fn step(&mut self, h: f64) {
         let cache = self.cache.take().expect("coefficients set");
         let next = self.substep(&self.state, h, &cache);
@@ -422,8 +547,8 @@ impl Simulation {
                 let first = self.fresh_coefficients(theta * h);
                 self.state = self.substep(&self.state, theta * h, &first);
                 if let Some((index, travel)) = kinematic {
-                    // Land exactly after the pair change; the displacement is continuous, the
-                    // force jumps: start the rest of the step from its right-hand limit.
+                    // Land exactly after the zone change; the displacement is continuous, the
+                    // force may jump: start the rest of the step from its right-hand limit.
                     self.state.mesh_index = index;
                     self.state.mesh_travel = travel;
                     self.refresh_mesh_force();
@@ -438,15 +563,15 @@ impl Simulation {
         self.state = next;
     }
 
-    /// The mesh position just after the travel passes `target` (unwrapped, relative to the
-    /// current index) in the direction of `delta`: the pair set of the far side.
-    fn after_event(&self, index: i64, target: f64, delta: f64) -> (i64, f64) {
+    /// The mesh position just after the pair `m` slots old at `index` passes the zone boundary
+    /// `bound` (travel `target`, unwrapped relative to `index`) in the direction of `delta`.
+    fn after_event(&self, index: i64, target: f64, m: i64, bound: f64, delta: f64) -> (i64, f64) {
         let pb = self.geo.base_pitch;
+        let pair = index - m; // the pair's identity does not change with the index
         let k = (target / pb).floor();
         let (mut index, mut travel) = (index + k as i64, target - k * pb);
-        let count = |tr: f64| (0..MAX_PAIRS).take_while(|&m| tr + m as f64 * pb <= self.geo.length).count();
-        let before = count(travel);
-        // Nudge across the threshold in floating point until the pair set has changed.
+        let far = self.zone(bound + delta.signum() * 1e-12);
+        // Nudge across the threshold in floating point until the pair is on the far side.
         for _ in 0..64 {
             if travel >= pb {
                 travel = 0.0;
@@ -456,10 +581,7 @@ impl Simulation {
                 travel = pb.next_down();
                 index -= 1;
             }
-            if delta > 0.0 && (travel == 0.0 && k != 0.0 || count(travel) != before) {
-                break;
-            }
-            if delta < 0.0 && count(travel) != before {
+            if self.zone(travel + (index - pair) as f64 * pb) == far {
                 break;
             }
             travel = if delta > 0.0 { travel.next_up() } else { travel.next_down() };
@@ -467,95 +589,83 @@ impl Simulation {
         (index, travel)
     }
 
-    /// Re-evaluate the mesh force at the current displacement (after a change of the pair set).
+    /// Re-evaluate the mesh force at the current displacement (after a zone change).
     fn refresh_mesh_force(&mut self) {
         let na = self.modes.len();
+        let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        let c = self.participations(&pos);
         let st = &self.state;
-        let (pairs, n, psi, arm, ferr, two_d) = self.pairs_at(st.mesh_index, st.mesh_travel);
-        let mut c = [0.0; NDOF];
-        self.fault_participation(psi, arm, &mut c);
-        let y1: f64 = (0..na).map(|a| self.b_nom[a] * st.eta[a]).sum();
-        let y2: f64 = if two_d { (0..na).map(|a| c[a] * st.eta[a]).sum() } else { 0.0 };
-        let ev = self.law.evaluate(&pairs[..n], y1, y2);
-        let (p1, p2) = (self.stiffness.mean * y1 - ev.nominal_force, -ev.fault_force);
+        let mut y = [0.0; MAX_DIRS];
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            y[d] = (0..na).map(|a| c[d][a] * st.eta[a]).sum();
+        }
+        let ev = self.law.evaluate(&pos.pairs[..pos.n], &y);
+        let mut p = [0.0; MAX_DIRS];
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            p[d] = if d == NOMINAL { self.stiffness.mean * y[d] - ev.force[d] } else { -ev.force[d] };
+        }
         let st = &mut self.state;
         for a in 0..na {
-            st.mesh_modal[a] = self.b_nom[a] * p1 + if two_d { c[a] * p2 } else { 0.0 };
+            st.mesh_modal[a] = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
         }
-        st.solution = Solution { y1, y2, p1, p2, eval: ev };
-        st.fault_angle = psi;
-        st.fault_error = ferr;
+        st.solution = Solution { y, p, eval: ev };
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
     }
 
     /// Fraction of the step at which its first event happens, if one lies inside it, and for a
-    /// pair change the exact mesh position just after it.
+    /// zone change the exact mesh position just after it.
     fn first_event(&self, s0: &State, s1: &State) -> Option<(f64, Option<(i64, f64)>)> {
         const EDGE: f64 = 1e-9;
-        let geo = &self.geo;
-        let pb = geo.base_pitch;
+        let pb = self.geo.base_pitch;
         let shift = s1.mesh_index - s0.mesh_index;
         let delta = shift as f64 * pb + (s1.mesh_travel - s0.mesh_travel);
         let mut first = f64::INFINITY;
-        let mut kin: Option<f64> = None;
-        // A pair enters or leaves where the travel passes s_start or s_end modulo the base pitch.
+        let mut kin: Option<(f64, i64, f64)> = None;
+        // A pair changes zone where the travel passes a boundary modulo the base pitch.
         if delta != 0.0 {
-            for e in [0.0, self.exit_travel] {
+            for &bound in &self.bounds {
+                let e = bound.rem_euclid(pb);
                 let k = (s0.mesh_travel - e) / pb;
                 let target = if delta > 0.0 { e + pb * (k.floor() + 1.0) } else { e + pb * (k.ceil() - 1.0) };
                 let theta = (target - s0.mesh_travel) / delta;
                 if theta > 0.0 && theta < 1.0 && theta < first {
                     first = theta;
-                    kin = Some(target);
+                    // The pair at the boundary: travel target + m pb = bound.
+                    let m = ((bound - target) / pb).round();
+                    kin = Some((target, m as i64, bound));
                 }
             }
         }
-        let mut consider = |theta: f64| {
-            if theta > EDGE && theta < 1.0 - EDGE && theta < first {
-                first = theta;
-                kin = None;
-            }
-        };
-        // Contact changes: only when some pair present at both ends changed its piece.
+        // Contact changes of pairs present at both ends: the contact law names the compression
+        // whose sign change moved the pair between pieces.
         let (a, b) = (&s0.solution, &s1.solution);
-        let aligned = if shift >= 0 { a.eval.pieces << (2 * shift as u32).min(31) } else { a.eval.pieces >> (2 * (-shift) as u32).min(31) };
-        let mask = if shift >= 0 { !((1u32 << (2 * shift as u32).min(31)) - 1) } else { u32::MAX };
-        let changed = (aligned ^ b.eval.pieces) & mask != 0;
-        if changed && self.law.model == super::parameters::ContactModel::Unilateral {
-            let (p0, n0, ..) = self.pairs_at(s0.mesh_index, s0.mesh_travel);
-            let (p1, n1, ..) = self.pairs_at(s1.mesh_index, s1.mesh_travel);
-            let clearance = self.law.clearance;
-            for m0 in 0..n0 {
-                let m1 = m0 as i64 + shift;
-                if m1 < 0 || m1 >= n1 as i64 {
+        let unchanged = (0..MAX_PAIRS).all(|i| {
+            let j = i as i64 + shift;
+            !(0..MAX_PAIRS as i64).contains(&j) || a.eval.piece(i) == b.eval.piece(j as usize)
+        });
+        if !unchanged {
+            let p0 = self.mesh_at(s0.mesh_index, s0.mesh_travel);
+            let p1 = self.mesh_at(s1.mesh_index, s1.mesh_travel);
+            for i in 0..p0.n {
+                let j = i as i64 + shift;
+                if j < 0 || j >= p1.n as i64 {
                     continue;
                 }
-                let m1 = m1 as usize;
-                let piece0 = (a.eval.pieces >> (2 * m0)) & 3;
-                let piece1 = (b.eval.pieces >> (2 * m1)) & 3;
-                if piece0 == piece1 {
-                    continue;
-                }
-                let (q0, q1) = (&p0[m0], &p1[m1]);
-                let drive = |p: &Pair, sol: &Solution| {
-                    let y = if p.faulty { sol.y2 } else { sol.y1 };
-                    y + p.profile_error + p.fault_error
-                };
-                let back = |p: &Pair, sol: &Solution| sol.y1 + p.profile_error + clearance;
-                if (piece0 == 1) != (piece1 == 1) && q0.fault_error != NO_CONTACT && q1.fault_error != NO_CONTACT {
-                    let (c0, c1) = (drive(q0, a), drive(q1, b));
-                    if c0 != c1 {
-                        consider(c0 / (c0 - c1));
-                    }
-                }
-                if (piece0 == 2) != (piece1 == 2) {
-                    let (c0, c1) = (back(q0, a), back(q1, b));
-                    if c0 != c1 {
-                        consider(c0 / (c0 - c1));
+                let j = j as usize;
+                let (from, to) = (a.eval.piece(i), b.eval.piece(j));
+                let c0 = self.law.switching_compression(&p0.pairs[i], &a.y, from, to);
+                let c1 = self.law.switching_compression(&p1.pairs[j], &b.y, from, to);
+                if let (Some(c0), Some(c1)) = (c0, c1) {
+                    let theta = c0 / (c0 - c1);
+                    if c0 != c1 && theta > EDGE && theta < 1.0 - EDGE && theta < first {
+                        first = theta;
+                        kin = None;
                     }
                 }
             }
         }
-        let kinematic = kin.map(|target| self.after_event(s0.mesh_index, target, delta));
+        let kinematic = kin.map(|(target, m, bound)| self.after_event(s0.mesh_index, target, m, bound, delta));
         first.is_finite().then_some((first, kinematic))
     }
 
@@ -580,39 +690,84 @@ impl Simulation {
         // Free response: the step with the end-of-step mesh departure force left at zero.
         let mut eta_f = [0.0; NDOF];
         let mut v_f = [0.0; NDOF];
-        let mut y1_free = 0.0;
         for a in 0..na {
             let c = &cache.coeff[a];
             let ext = self.b_brake[a] * tb;
             let f0 = ext + st.mesh_modal[a];
             eta_f[a] = c.a[0][0] * st.eta[a] + c.a[0][1] * st.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext;
             v_f[a] = c.a[1][0] * st.eta[a] + c.a[1][1] * st.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext;
-            y1_free += self.b_nom[a] * eta_f[a];
         }
-        let (pairs, np, psi, arm, ferr, two_d) = self.pairs_at(st.mesh_index, st.mesh_travel);
-        let mut c = [0.0; NDOF];
-        let mut cp = Coupling { y1_free, y2_free: 0.0, a11: cache.a11, a12: 0.0, a22: 0.0, k_mean: self.stiffness.mean };
-        if two_d {
-            self.fault_participation(psi, arm, &mut c);
-            for a in 0..na {
-                let b1 = cache.coeff[a].b1[0];
-                cp.y2_free += c[a] * eta_f[a];
-                cp.a12 += b1 * self.b_nom[a] * c[a];
-                cp.a22 += b1 * c[a] * c[a];
+        let pos = self.mesh_at(st.mesh_index, st.mesh_travel);
+        let c = self.participations(&pos);
+        let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
+            for e in (d..MAX_DIRS).filter(|&e| pos.present[e]) {
+                let v = if d == NOMINAL && e == NOMINAL {
+                    cache.a00
+                } else {
+                    (0..na).map(|a| cache.coeff[a].b1[0] * c[d][a] * c[e][a]).sum()
+                };
+                cp.a[d][e] = v;
+                cp.a[e][d] = v;
             }
         }
-        let sol = mesh_force::solve(&self.law, &pairs[..np], &cp, two_d);
+        let sol = mesh_force::solve(&self.law, &pos.pairs[..pos.n], &cp);
         for a in 0..na {
             let co = &cache.coeff[a];
-            let fm = self.b_nom[a] * sol.p1 + c[a] * sol.p2;
+            let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
             st.eta[a] = eta_f[a] + co.b1[0] * fm;
             st.eta_dot[a] = v_f[a] + co.b1[1] * fm;
             st.mesh_modal[a] = fm;
         }
         st.solution = sol;
-        st.fault_angle = psi;
-        st.fault_error = ferr;
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
         st
+    }
+
+    /// Every pair that can touch now, with its geometry and force.
+    pub fn pairs(&self) -> Vec<PairReport> {
+        let st = &self.state;
+        self.pair_reports(st.mesh_index, st.mesh_travel, Some(&st.solution.y))
+    }
+
+    /// The pairs at an accumulated motor angle (the rigid mesh position), without forces: the
+    /// data an independent static or dynamic solution needs.
+    pub fn pairs_at_motor_angle(&self, motor_angle: f64) -> Vec<PairReport> {
+        let total = self.geo.pinion.base * motor_angle;
+        let pb = self.geo.base_pitch;
+        let index = (total / pb).floor();
+        self.pair_reports(index as i64, total - index * pb, None)
+    }
+
+    fn pair_reports(&self, index: i64, travel: f64, y: Option<&[f64; MAX_DIRS]>) -> Vec<PairReport> {
+        let pos = self.mesh_at(index, travel);
+        (0..pos.n)
+            .filter(|&i| pos.pairs[i].stiffness > 0.0)
+            .map(|i| {
+                let p = &pos.pairs[i];
+                let nrm = &pos.normals[p.dir];
+                let (force, piece) = match y {
+                    Some(y) => {
+                        let (f, _, piece) = self.law.pair_force(p, y);
+                        (f, piece)
+                    }
+                    None => (0.0, Piece::Open),
+                };
+                PairReport {
+                    kind: p.kind,
+                    roll: pos.rolls[i],
+                    direction: mesh_direction(nrm.angle, nrm.pinion_arm, nrm.gear_arm),
+                    stiffness: p.stiffness,
+                    drive_offset: p.reachable().then_some(p.profile_error + p.offset),
+                    back_offset: (p.kind == PairKind::Path && self.law.model == super::parameters::ContactModel::Unilateral)
+                        .then_some(p.profile_error + self.law.clearance),
+                    force,
+                    piece,
+                }
+            })
+            .collect()
     }
 
     /// Physical displacement of a DOF from the modal state.
@@ -651,9 +806,13 @@ impl Simulation {
         let gear_acc = [a(GEAR_X), a(GEAR_Y), a(GEAR_Z)];
         let sol = &st.solution;
         let alpha = self.geo.pressure_angle;
-        let (fn_, ff) = (sol.eval.nominal_force, sol.eval.fault_force);
-        let fx = fn_ * alpha.sin() + ff * st.fault_angle.sin();
-        let fy = fn_ * alpha.cos() + ff * st.fault_angle.cos();
+        let pos = self.mesh_at(st.mesh_index, st.mesh_travel);
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for d in 0..MAX_DIRS {
+            let (s, c) = pos.normals[d].angle.sin_cos();
+            fx += sol.eval.force[d] * s;
+            fy += sol.eval.force[d] * c;
+        }
         // Angle of the resultant's line; a back-flank resultant points the other way along it.
         let contact_angle = if fx == 0.0 && fy == 0.0 {
             alpha
@@ -670,12 +829,13 @@ impl Simulation {
             gear_acceleration: gear_acc,
             vibration_acceleration: [0, 1, 2].map(|i| pin_acc[i] + gear_acc[i]),
             mesh_contact_angle: contact_angle,
-            mesh_force: fn_ + ff,
-            mesh_stiffness: sol.eval.slope_nominal + sol.eval.slope_fault,
+            mesh_force: sol.eval.total_force(),
+            mesh_stiffness: sol.eval.total_slope(),
             mesh_transmission_error: self.geo.pinion.base * q(PINION_ROT) - self.geo.gear.base * q(GEAR_ROT),
             mesh_pairs_in_contact: sol.eval.pairs_in_contact,
             mesh_in_contact: sol.eval.pairs_in_contact > 0,
             fault_displacement_error: if st.fault_error == NO_CONTACT { 0.0 } else { st.fault_error },
+            fault_contact_angle: st.fault_angle,
             pinion_angle: st.motor_angle + q(PINION_ROT),
             pinion_speed: st.inputs.motor_speed + v(PINION_ROT),
             gear_angle: st.motor_angle * self.ratio + q(GEAR_ROT),
@@ -698,10 +858,16 @@ impl Simulation {
         let total = self.geo.pinion.base * motor_angle;
         let pb = self.geo.base_pitch;
         let index = (total / pb).floor();
-        let (pairs, n, psi, arm, _, two_d) = self.pairs_at(index as i64, total - index * pb);
-        let g0 = self.system.g_nominal;
-        let gf = mesh_direction(psi, self.geo.pinion.base, arm);
-        let ev = self.law.evaluate(&pairs[..n], g0.dot(q), if two_d { gf.dot(q) } else { 0.0 });
-        -(g0 * ev.nominal_force + gf * ev.fault_force)
+        let pos = self.mesh_at(index as i64, total - index * pb);
+        let g: [Vec13; MAX_DIRS] = std::array::from_fn(|d| {
+            let n = &pos.normals[d];
+            mesh_direction(n.angle, n.pinion_arm, n.gear_arm)
+        });
+        let mut y = [0.0; MAX_DIRS];
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            y[d] = g[d].dot(q);
+        }
+        let ev = self.law.evaluate(&pos.pairs[..pos.n], &y);
+        -(0..MAX_DIRS).fold(Vec13::zeros(), |acc, d| acc + g[d] * ev.force[d])
     }
 }

@@ -29,6 +29,10 @@ pub struct ToothFault {
     pub gear_arm: UniformTable,
     /// Pinion roll range in which the fault acts (error or angle differ from the healthy flank).
     pub active: (f64, f64),
+    /// The cut circle in gear-fixed coordinates, and the gear base radius, for corner contact.
+    centre: P2,
+    radius: f64,
+    gear_base: f64,
 }
 
 /// Marks a mesh position where the remaining flank is out of the pinion's reach.
@@ -160,7 +164,15 @@ impl ToothFault {
             contact_angle: UniformTable::from_values(geo.s_start, geo.s_end, ang),
             gear_arm: UniformTable::from_values(geo.s_start, geo.s_end, arm),
             active: (lo, hi),
+            centre,
+            radius,
+            gear_base: rb,
         }))
+    }
+
+    /// True where the cut has removed the ideal gear flank at this gear roll distance.
+    pub fn cut_contains_flank_roll(&self, roll: f64) -> bool {
+        flank_point(self.gear_base, roll / self.gear_base).dist(self.centre) < self.radius
     }
 
     /// Peak of |displacement error| over the passage, m (reachable points only).
