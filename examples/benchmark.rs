@@ -14,6 +14,9 @@ fn main() {
     if let Some(h) = std::env::args().nth(1) {
         p.solver_step = h.parse().expect("solver step in s");
     }
+    if std::env::var("CORNER").is_ok_and(|v| v == "off") {
+        p.corner_contact = false;
+    }
     let h = p.solver_step;
     let (sim_time, dt, repeats): (f64, f64, usize) = (1.0, 4e-5, 5);
     let t0 = Instant::now();

@@ -1,14 +1,19 @@
-//! Step convergence of the synchronous-average RMS and kurtosis (MODEL §7): set A, healthy and
-//! d = 3 mm, settle 0.3 s then z_p gear revolutions sampled at 25 kHz, for several solver steps.
-//! Run: cargo run --release --example convergence [-- STEP ...]   (default: 1e-5 down to 1.25e-6)
-//! Environment: CONTACT=linear for the linear contact model; REVS_MULT=k for k x z_p revolutions.
+//! Step convergence of the synchronous-average RMS and kurtosis (docs/model.md §7), on ensembles:
+//! sets A and B, healthy and F3 (d = 3 mm), SEEDS seeds each (default 12); settle 0.3 s, then
+//! z_p gear revolutions of vibration.acceleration_y sampled at 25 kHz. For each step h of the
+//! ladder it prints the seed mean and standard deviation, and the change of the means when the
+//! step is halved, against the criterion: |change| < 2 % and < 0.1 standard deviations.
+//! A smooth reference (profile errors off, the pair stays in contact) is held to 0.5 %.
+//!
+//! Run: cargo run --release --example convergence [-- STEP ...]   (default 1e-5 down to 1.25e-6)
+//! Environment: SEEDS=n; CONTACT=linear | nocorner; THREADS=n (default: available cores).
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
-use geardyn::model::{Inputs, Parameters, Simulation};
+use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
 
-fn sa_moments(p: Parameters) -> (f64, f64) {
+/// SA RMS and kurtosis of one run, sampled at 25 kHz whatever the solver step.
+pub fn sa_moments(p: Parameters) -> (f64, f64) {
     let mut sim = Simulation::new(p).unwrap();
-    let mult: f64 = std::env::var("REVS_MULT").map(|s| s.parse().unwrap()).unwrap_or(1.0);
-    let (settle, revs) = (0.3, mult * sim.parameters().pinion.teeth as f64 + 1.0);
+    let (settle, revs) = (0.3, sim.parameters().pinion.teeth as f64 + 1.0);
     let ratio = sim.parameters().pinion.teeth as f64 / sim.parameters().gear.teeth as f64;
     let t_end = settle + revs * 2.0 * std::f64::consts::PI / (Inputs::default().motor_speed * ratio);
     let (mut ang, mut acc) = (vec![], vec![]);
@@ -23,23 +28,90 @@ fn sa_moments(p: Parameters) -> (f64, f64) {
     (rms(&sa), kurtosis(&sa))
 }
 
-fn main() {
-    for d in [0.0, 3e-3] {
-        let mut prev: Option<(f64, f64)> = None;
-        let mut steps: Vec<f64> = std::env::args().skip(1).map(|s| s.parse().expect("step in s")).collect();
-        if steps.is_empty() {
-            steps = vec![1e-5, 5e-6, 2.5e-6, 1.25e-6];
+fn mean_std(x: &[f64]) -> (f64, f64) {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() as f64 - 1.0).max(1.0);
+    (m, v.sqrt())
+}
+
+/// Runs every parameter set on `threads` threads; results in order.
+fn run_all(sets: Vec<Parameters>, threads: usize) -> Vec<(f64, f64)> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let out = std::sync::Mutex::new(vec![(0.0, 0.0); sets.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                if i >= sets.len() {
+                    break;
+                }
+                let r = sa_moments(sets[i].clone());
+                out.lock().unwrap()[i] = r;
+            });
         }
+    });
+    out.into_inner().unwrap()
+}
+
+fn main() {
+    let env = |k: &str| std::env::var(k).ok();
+    let seeds: u64 = env("SEEDS").map(|s| s.parse().unwrap()).unwrap_or(12);
+    let threads = env("THREADS").map(|s| s.parse().unwrap()).unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let mut steps: Vec<f64> = std::env::args().skip(1).map(|s| s.parse().expect("step in s")).collect();
+    if steps.is_empty() {
+        steps = vec![1e-5, 5e-6, 2.5e-6, 1.25e-6];
+    }
+    let law = |p: &mut Parameters| match env("CONTACT").as_deref() {
+        Some("linear") => p.contact_model = ContactModel::Linear,
+        Some("nocorner") => p.corner_contact = false,
+        _ => {}
+    };
+    let cases: Vec<(&str, Parameters, u64)> = vec![
+        ("A healthy", Parameters::set_a(), seeds),
+        ("A F3", Parameters::set_a().with_fault(3e-3), seeds),
+        ("B healthy", Parameters::set_b(), seeds),
+        ("B F3", Parameters::set_b().with_fault(3e-3), seeds),
+        ("A smooth (no profile errors)", Parameters::set_a().with_profile_errors(false), 1),
+    ];
+    println!("ensemble step convergence, {seeds} seeds, contact {}", env("CONTACT").unwrap_or("unilateral + corner".into()));
+    for (name, base, n) in cases {
+        let mut prev: Option<((f64, f64), (f64, f64))> = None;
         for &h in &steps {
-            let mut p = Parameters::set_a().with_fault(d);
-            p.solver_step = h;
-            if std::env::var("CONTACT").is_ok_and(|c| c == "linear") {
-                p.contact_model = geardyn::model::ContactModel::Linear;
-            }
-            let (r, k) = sa_moments(p);
-            let change = prev.map(|(pr, pk)| format!("  change vs 2h: RMS {:+.3} %, kurtosis {:+.3} %", (r / pr - 1.0) * 100.0, (k / pk - 1.0) * 100.0));
-            println!("d = {:.1} mm, h = {:.2e} s: SA RMS {:.3} m/s^2, kurtosis {:.4}{}", d * 1e3, h, r, k, change.unwrap_or_default());
-            prev = Some((r, k));
+            let sets: Vec<Parameters> = (0..n)
+                .map(|seed| {
+                    let mut p = base.clone().with_seed(seed);
+                    p.solver_step = h;
+                    law(&mut p);
+                    p
+                })
+                .collect();
+            let t = std::time::Instant::now();
+            let r = run_all(sets, threads);
+            let (rm, rs) = mean_std(&r.iter().map(|x| x.0).collect::<Vec<_>>());
+            let (km, ks) = mean_std(&r.iter().map(|x| x.1).collect::<Vec<_>>());
+            let change = prev.map(|((pr, _), (pk, _))| {
+                let (dr, dk) = (rm / pr - 1.0, km / pk - 1.0);
+                let smooth = n == 1;
+                let ok = if smooth {
+                    dr.abs() < 0.005 && dk.abs() < 0.005
+                } else {
+                    dr.abs() < 0.02 && dk.abs() < 0.02 && (rm - pr).abs() < 0.1 * rs && (km - pk).abs() < 0.1 * ks
+                };
+                format!(
+                    "  halved from 2h: RMS {:+.2} % ({:+.2} sd), kurtosis {:+.2} % ({:+.2} sd) {}",
+                    dr * 100.0,
+                    (rm - pr) / rs.max(1e-300),
+                    dk * 100.0,
+                    (km - pk) / ks.max(1e-300),
+                    if ok { "meets" } else { "FAILS" }
+                )
+            });
+            println!(
+                "{name:>28}, h = {h:.3e} s: RMS {rm:.1} ± {rs:.1} m/s², kurtosis {km:.3} ± {ks:.3} ({:.1} s){}",
+                t.elapsed().as_secs_f64(),
+                change.unwrap_or_default()
+            );
+            prev = Some(((rm, rs), (km, ks)));
         }
     }
 }

@@ -9,6 +9,12 @@ fn main() {
         (Parameters::set_b().with_fault(1.5e-3), Inputs { motor_speed: 200.0, brake_torque: 25.0 }),
         (Parameters::set_a(), Inputs { motor_speed: -150.0, brake_torque: -10.0 }),
     ] {
+        let mut p = p;
+        // LEGACY=1: the model before corner contact and smooth roughness.
+        if std::env::var("LEGACY").is_ok() {
+            p.corner_contact = false;
+            p.roughness_spline = false;
+        }
         let mut sim = Simulation::with_inputs(p, inp).unwrap();
         for _ in 0..12_500 {
             sim.advance(4e-5, inp).unwrap();

@@ -1,7 +1,12 @@
 //! A long run for profiling (perf record ./target/release/examples/profile_run).
 use geardyn::model::{Inputs, Parameters, Simulation};
 fn main() {
-    let mut sim = Simulation::new(Parameters::set_a().with_fault(3e-3)).unwrap();
+    let mut p = Parameters::set_a().with_fault(3e-3);
+    // CORNER=off: without corner contact, to compare the cost of the corner pairs.
+    if std::env::var("CORNER").is_ok_and(|v| v == "off") {
+        p.corner_contact = false;
+    }
+    let mut sim = Simulation::new(p).unwrap();
     let mut s = 0.0;
     for _ in 0..(4.0f64 / 4e-5) as usize {
         sim.advance(4e-5, Inputs::default()).unwrap();

@@ -12,7 +12,7 @@
 use std::f64::consts::PI;
 
 use super::geometry::{involute, GearRadii, Geometry};
-use super::table::UniformTable;
+use super::table::UniformTableN;
 use super::tooth_fault::ToothFault;
 
 /// Gaps up to this are tabulated: past it no compression that the profile errors, the fault's
@@ -42,15 +42,20 @@ pub struct CornerSide {
     /// Pinion roll range [from, to] of pair positions tabulated (the path end is one of them).
     pub from: f64,
     pub to: f64,
-    pub gap: UniformTable,
-    pub contact_angle: UniformTable,
-    pub pinion_arm: UniformTable,
-    pub gear_arm: UniformTable,
+    /// Per pair position: gap, sin and cos of the contact angle, pinion arm, gear arm.
+    pub table: UniformTableN<5>,
     /// Pair stiffness used for the corner: k_pair at this path end ([choice], docs/model.md §5.1).
     pub stiffness: f64,
     /// For the faulty gear tooth: grid points where the cut removes the touched material.
     fault_blocked: Vec<bool>,
 }
+
+/// Columns of `CornerSide::table`.
+pub const GAP: usize = 0;
+pub const SIN: usize = 1;
+pub const COS: usize = 2;
+pub const PINION_ARM: usize = 3;
+pub const GEAR_ARM: usize = 4;
 
 impl CornerSide {
     #[inline]
@@ -58,7 +63,19 @@ impl CornerSide {
         s >= self.from && s <= self.to
     }
 
+    /// Gap at pair position s, m.
+    pub fn gap(&self, s: f64) -> f64 {
+        self.table.eval(s)[GAP]
+    }
+
+    /// Contact angle at pair position s, rad.
+    pub fn contact_angle(&self, s: f64) -> f64 {
+        let v = self.table.eval(s);
+        v[SIN].atan2(v[COS])
+    }
+
     /// True where the faulty gear tooth has no material at the corner contact.
+    #[inline]
     pub fn blocked_for_fault(&self, s: f64) -> bool {
         let n = self.fault_blocked.len();
         if n == 0 {
@@ -201,14 +218,12 @@ impl CornerContact {
             let xs: Vec<f64> = (0..CORNER_POINTS).map(|i| from + (to - from) * i as f64 / (CORNER_POINTS - 1) as f64).collect();
             // The path end itself is exact: gap 0, angle alpha (rounding aside).
             let pts: Vec<CornerPoint> = xs.iter().map(|&s| f(s).or_else(|| f(s.clamp(from + REACH_STEP, to - REACH_STEP))).expect("inside the reach")).collect();
-            let col = |g: &dyn Fn(&CornerPoint) -> f64| UniformTable::from_values(from, to, pts.iter().map(g).collect());
+            // sin and cos are tabulated rather than the angle, so the step loop needs no sin_cos.
+            let rows = pts.iter().map(|c| [c.gap.max(0.0), c.contact_angle.sin(), c.contact_angle.cos(), c.pinion_arm, c.gear_arm]).collect();
             CornerSide {
                 from,
                 to,
-                gap: col(&|c| c.gap.max(0.0)),
-                contact_angle: col(&|c| c.contact_angle),
-                pinion_arm: col(&|c| c.pinion_arm),
-                gear_arm: col(&|c| c.gear_arm),
+                table: UniformTableN::from_values(from, to, rows),
                 stiffness: k,
                 fault_blocked: if fault.is_some() { pts.iter().map(blocked).collect() } else { vec![] },
             }

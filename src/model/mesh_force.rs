@@ -56,7 +56,7 @@ impl Piece {
 pub struct Pair {
     pub kind: PairKind,
     /// Contact normal the drive flank pushes along (NOMINAL, FAULT, APPROACH or RECESS).
-    pub dir: usize,
+    pub dir: u8,
     pub stiffness: f64,
     /// Profile deviation of the pair along its normal, e_pinion + e_gear, m (at the profile ends
     /// for a corner pair).
@@ -76,7 +76,7 @@ impl Pair {
     /// Drive-flank compression at the approaches y.
     #[inline]
     pub fn drive_compression(&self, y: &[f64; MAX_DIRS]) -> f64 {
-        y[self.dir] + self.profile_error + self.offset
+        y[self.dir as usize] + self.profile_error + self.offset
     }
 
     /// Back-flank compression (negative when touching): only inside the path, along the line of
@@ -151,7 +151,7 @@ impl ContactLaw {
         if piece == Piece::Back {
             NOMINAL
         } else {
-            p.dir
+            p.dir as usize
         }
     }
 
@@ -194,6 +194,29 @@ pub struct Coupling {
     pub present: [bool; MAX_DIRS],
 }
 
+/// The present normals as a short list, so the loops of the solve touch only those.
+#[derive(Clone, Copy, Debug)]
+struct Dirs {
+    idx: [usize; MAX_DIRS],
+    n: usize,
+}
+
+impl Dirs {
+    fn of(present: &[bool; MAX_DIRS]) -> Self {
+        let mut d = Dirs { idx: [0; MAX_DIRS], n: 0 };
+        for (i, &p) in present.iter().enumerate() {
+            if p {
+                d.idx[d.n] = i;
+                d.n += 1;
+            }
+        }
+        d
+    }
+    fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.idx[..self.n].iter().copied()
+    }
+}
+
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
     pub y: [f64; MAX_DIRS],
@@ -212,12 +235,14 @@ impl Coupling {
         p
     }
 
-    fn residual(&self, y: &[f64; MAX_DIRS], p: &[f64; MAX_DIRS]) -> [f64; MAX_DIRS] {
+    fn residual(&self, dirs: &Dirs, y: &[f64; MAX_DIRS], p: &[f64; MAX_DIRS]) -> [f64; MAX_DIRS] {
         let mut r = [0.0; MAX_DIRS];
-        for d in 0..MAX_DIRS {
-            if self.present[d] {
-                r[d] = y[d] - self.y_free[d] - (0..MAX_DIRS).map(|e| self.a[d][e] * p[e]).sum::<f64>();
+        for d in dirs.iter() {
+            let mut s = 0.0;
+            for e in dirs.iter() {
+                s += self.a[d][e] * p[e];
             }
+            r[d] = y[d] - self.y_free[d] - s;
         }
         r
     }
@@ -233,11 +258,15 @@ impl Coupling {
 }
 
 /// Solve `J x = r` for the present normals by Gaussian elimination with partial pivoting.
-fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], present: &[bool; MAX_DIRS]) -> [f64; MAX_DIRS] {
-    let idx: Vec<usize> = (0..MAX_DIRS).filter(|&d| present[d]).collect();
-    let n = idx.len();
+fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], dirs: &Dirs) -> [f64; MAX_DIRS] {
+    let (idx, n) = (&dirs.idx, dirs.n);
+    let mut x = [0.0; MAX_DIRS];
+    if n == 1 {
+        x[idx[0]] = r[idx[0]] / j[idx[0]][idx[0]];
+        return x;
+    }
     for c in 0..n {
-        let piv = (c..n).max_by(|&x, &y| j[idx[x]][idx[c]].abs().total_cmp(&j[idx[y]][idx[c]].abs())).unwrap();
+        let piv = (c..n).max_by(|&x, &y| j[idx[x]][idx[c]].abs().total_cmp(&j[idx[y]][idx[c]].abs())).unwrap_or(c);
         if piv != c {
             j.swap(idx[piv], idx[c]);
             r.swap(idx[piv], idx[c]);
@@ -251,7 +280,6 @@ fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], pre
             r[idx[row]] -= f * r[idx[c]];
         }
     }
-    let mut x = [0.0; MAX_DIRS];
     for c in (0..n).rev() {
         let mut s = r[idx[c]];
         for col in c + 1..n {
@@ -262,26 +290,54 @@ fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], pre
     x
 }
 
+/// The common case, only the line of action: scalar Newton. None if it cycles.
+fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Option<Solution> {
+    let (a, k) = (c.a[NOMINAL][NOMINAL], c.k_mean);
+    let mut y = [c.y_free[NOMINAL], 0.0, 0.0, 0.0];
+    let mut ev = law.evaluate(pairs, &y);
+    for _ in 0..40 {
+        let p = k * y[0] - ev.force[0];
+        let r = y[0] - c.y_free[0] - a * p;
+        if r == 0.0 {
+            return Some(Solution { y, p: [p, 0.0, 0.0, 0.0], eval: ev });
+        }
+        let mut next = y;
+        next[0] = y[0] - r / (1.0 - a * (k - ev.slope[0]));
+        let nev = law.evaluate(pairs, &next);
+        if nev.pieces == ev.pieces {
+            let p = k * next[0] - nev.force[0];
+            return Some(Solution { y: next, p: [p, 0.0, 0.0, 0.0], eval: nev });
+        }
+        y = next;
+        ev = nev;
+    }
+    None
+}
+
 /// Solve `y = y_free + A P(y)`. P is piecewise linear, so Newton is exact once the pieces stop
 /// changing.
 pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
+    let dirs = Dirs::of(&c.present);
+    if dirs.n == 1 && dirs.idx[0] == NOMINAL {
+        if let Some(s) = solve_nominal(law, pairs, c) {
+            return s;
+        }
+    }
     let mut y = c.y_free;
+    let mut ev = law.evaluate(pairs, &y);
     for _ in 0..40 {
-        let ev = law.evaluate(pairs, &y);
         let p = c.departure(&y, &ev);
-        let mut r = c.residual(&y, &p);
+        let mut r = c.residual(&dirs, &y, &p);
         if r.iter().all(|&x| x == 0.0) {
             return Solution { y, p, eval: ev };
         }
         let mut j = [[0.0; MAX_DIRS]; MAX_DIRS];
-        for d in 0..MAX_DIRS {
-            for e in 0..MAX_DIRS {
-                if c.present[d] && c.present[e] {
-                    j[d][e] = (d == e) as u8 as f64 - c.a[d][e] * c.slope(&ev, e);
-                }
+        for d in dirs.iter() {
+            for e in dirs.iter() {
+                j[d][e] = (d == e) as u8 as f64 - c.a[d][e] * c.slope(&ev, e);
             }
         }
-        let dx = solve_small(&mut j, &mut r, &c.present);
+        let dx = solve_small(&mut j, &mut r, &dirs);
         let mut next = y;
         for d in 0..MAX_DIRS {
             next[d] -= dx[d];
@@ -292,6 +348,7 @@ pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
             return Solution { y: next, p, eval: nev };
         }
         y = next;
+        ev = nev;
     }
     // Newton cycled between pieces (rare): nonlinear Gauss-Seidel, each normal's residual solved
     // by bisection with the others held. R_d grows with y_d (for the line of action whenever
@@ -303,7 +360,7 @@ pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
                 let mut t = *y;
                 t[d] = v;
                 let ev = law.evaluate(pairs, &t);
-                c.residual(&t, &c.departure(&t, &ev))[d]
+                c.residual(&dirs, &t, &c.departure(&t, &ev))[d]
             };
             let (mut lo, mut hi) = (y[d] - 1e-4, y[d] + 1e-4);
             let mut grow = 1e-4;

@@ -190,6 +190,12 @@ impl Parameters {
         self
     }
 
+    /// Profile deviations on or off (off: ideal involutes, the smooth reference).
+    pub fn with_profile_errors(mut self, on: bool) -> Self {
+        self.profile_errors = on;
+        self
+    }
+
     pub fn with_seed(mut self, seed: u64) -> Self {
         self.seed = seed;
         self

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::geometry::Geometry;
-use super::corner_contact::CornerContact;
+use super::corner_contact::{CornerContact, COS, GAP, GEAR_ARM, PINION_ARM, SIN};
 use super::mesh_force::{self, ContactLaw, Coupling, Pair, PairKind, Piece, Solution, APPROACH, FAULT, MAX_DIRS, NOMINAL, RECESS};
 use super::mesh_stiffness::MeshStiffness;
 use super::modal_step::StepCoefficients;
@@ -90,7 +90,7 @@ impl std::error::Error for SimError {}
 
 /// The evolving state: plain numbers, nothing derived from the tables. Cloning it is a snapshot;
 /// serialising it (serde) gives the FMU state by value.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub time: f64,
     /// Accumulated motor angle, rad.
@@ -114,12 +114,24 @@ pub struct State {
 /// below 3 for spur gears), and those after E within one base pitch.
 pub const MAX_PAIRS: usize = 6;
 
-/// A contact normal: its angle to the pitch-circle tangent and its arms about both centres.
+/// A contact normal: its angle psi to the pitch-circle tangent (as sin and cos) and its arms
+/// about both centres.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Normal {
-    pub angle: f64,
+    pub sin: f64,
+    pub cos: f64,
     pub pinion_arm: f64,
     pub gear_arm: f64,
+}
+
+impl Normal {
+    fn from_angle(psi: f64, pinion_arm: f64, gear_arm: f64) -> Self {
+        let (sin, cos) = psi.sin_cos();
+        Normal { sin, cos, pinion_arm, gear_arm }
+    }
+    fn direction(&self) -> Vec13 {
+        mesh_direction_sc(self.sin, self.cos, self.pinion_arm, self.gear_arm)
+    }
 }
 
 /// Everything the contact law needs at one mesh position. Slot i holds the pair m = i - 1 base
@@ -128,7 +140,6 @@ pub struct Normal {
 #[derive(Clone, Copy, Debug)]
 struct MeshPosition {
     pairs: [Pair; MAX_PAIRS],
-    rolls: [f64; MAX_PAIRS],
     n: usize,
     normals: [Normal; MAX_DIRS],
     present: [bool; MAX_DIRS],
@@ -136,7 +147,29 @@ struct MeshPosition {
     fault_error: f64,
 }
 
-const EMPTY: Pair = Pair { kind: PairKind::ApproachCorner, dir: APPROACH, stiffness: 0.0, profile_error: 0.0, offset: NO_CONTACT };
+const EMPTY: Pair = Pair { kind: PairKind::ApproachCorner, dir: APPROACH as u8, stiffness: 0.0, profile_error: 0.0, offset: NO_CONTACT };
+
+impl MeshPosition {
+    fn empty() -> Self {
+        MeshPosition {
+            pairs: [EMPTY; MAX_PAIRS],
+            n: 0,
+            normals: [Normal::default(); MAX_DIRS],
+            present: [true, false, false, false],
+            fault_angle: 0.0,
+            fault_error: 0.0,
+        }
+    }
+}
+
+/// The DOFs a contact normal involves, in the order `in_plane_approach` reads them.
+const IN_PLANE: [usize; 6] = [PINION_X, PINION_Y, PINION_ROT, GEAR_X, GEAR_Y, GEAR_ROT];
+
+/// Approach along a normal from the in-plane displacements (the gradient of `mesh_direction`).
+#[inline]
+fn in_plane_approach(n: &Normal, q: &[f64; 6]) -> f64 {
+    n.sin * (q[0] - q[3]) + n.cos * (q[1] - q[4]) + n.pinion_arm * q[2] - n.gear_arm * q[5]
+}
 
 /// Zone of a pair at travel-space position x = s - s_start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -196,7 +229,21 @@ pub struct Simulation {
     /// Zone boundaries in travel space (s - s_start): corner reach before A, the path, corner
     /// reach after E. Without corner contact the outer two equal the inner two.
     bounds: [f64; 4],
-    state: State,
+    /// The bounds modulo the base pitch: the travels at which some pair changes zone.
+    thresholds: [f64; 4],
+    // Boxed, and swapped with the step buffers rather than copied: a step only moves pointers.
+    state: Box<State>,
+    /// The mesh position of `state`, kept so event location need not rebuild it.
+    pos: Box<MeshPosition>,
+    /// Buffers for the end of a step and for the first piece of a split step.
+    next: Option<Buf>,
+    spare: Option<Buf>,
+}
+
+/// A state with its mesh position: a step's result.
+struct Buf {
+    state: Box<State>,
+    pos: Box<MeshPosition>,
 }
 
 impl Simulation {
@@ -229,6 +276,7 @@ impl Simulation {
             Some(c) => [-c.approach.reach(), 0.0, geo.length, geo.length + c.recess.reach()],
             None => [0.0, 0.0, geo.length, geo.length],
         };
+        let geo_pb = geo.base_pitch;
         let modes = system.active.clone();
         let col = |f: &dyn Fn(usize) -> f64| modes.iter().map(|&i| f(i)).collect::<Vec<_>>();
         let phi = &system.modes;
@@ -271,8 +319,13 @@ impl Simulation {
             rows,
             cache: None,
             bounds,
-            state,
+            thresholds: bounds.map(|b| b - geo_pb * (b / geo_pb).floor()),
+            state: Box::new(state),
+            pos: Box::new(MeshPosition::empty()),
+            next: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()) }),
+            spare: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()) }),
         };
+        *sim.pos = sim.mesh_at(0, 0.0);
         sim.static_equilibrium();
         Ok(sim)
     }
@@ -307,7 +360,8 @@ impl Simulation {
     }
     /// Restore a snapshot taken from this simulation (same parameters).
     pub fn set_state(&mut self, s: State) {
-        self.state = s;
+        *self.pos = self.mesh_at(s.mesh_index, s.mesh_travel);
+        *self.state = s;
     }
 
     #[inline]
@@ -328,21 +382,30 @@ impl Simulation {
 
     /// The pairs that can touch at a mesh travel, with their normals.
     fn mesh_at(&self, index: i64, travel: f64) -> MeshPosition {
+        let mut pos = MeshPosition::empty();
+        self.mesh_at_into(index, travel, &mut pos);
+        pos
+    }
+
+    fn mesh_at_into(&self, index: i64, travel: f64, pos: &mut MeshPosition) {
         let geo = &self.geo;
         let (zp, zg) = (self.params.pinion.teeth as i64, self.params.gear.teeth as i64);
         let alpha = geo.pressure_angle;
-        let nominal = Normal { angle: alpha, pinion_arm: geo.pinion.base, gear_arm: geo.gear.base };
-        let mut pos = MeshPosition {
-            pairs: [EMPTY; MAX_PAIRS],
-            rolls: [0.0; MAX_PAIRS],
-            n: 0,
-            normals: [nominal; MAX_DIRS],
-            present: [true, false, false, false],
-            fault_angle: alpha,
-            fault_error: 0.0,
-        };
+        let nominal = Normal::from_angle(alpha, geo.pinion.base, geo.gear.base);
+        // Slot 0 holds the pair one base pitch younger than the newest in the path: the next teeth.
+        let (mut j, mut k) = ((index + 1).rem_euclid(zp), (index + 1).rem_euclid(zg));
+        pos.n = 0;
+        pos.normals[NOMINAL] = nominal;
+        pos.present = [true, false, false, false];
+        pos.fault_angle = alpha;
+        pos.fault_error = 0.0;
         for slot in 0..MAX_PAIRS {
             let m = slot as i64 - 1;
+            // Older pairs hold the previous teeth of both gears.
+            if slot > 0 {
+                j = if j == 0 { zp - 1 } else { j - 1 };
+                k = if k == 0 { zg - 1 } else { k - 1 };
+            }
             // Membership is decided in travel space, the same arithmetic as the event thresholds.
             let x = travel + m as f64 * geo.base_pitch;
             let zone = self.zone(x);
@@ -350,21 +413,20 @@ impl Simulation {
                 if x > self.bounds[3] {
                     break;
                 }
+                pos.pairs[slot] = EMPTY;
                 pos.n = slot + 1;
                 continue;
             }
             pos.n = slot + 1;
             let s = geo.s_start + x;
-            pos.rolls[slot] = s;
-            // Older pairs hold the previous teeth of both gears.
-            let (j, k) = ((index - m).rem_euclid(zp) as usize, (index - m).rem_euclid(zg) as usize);
+            let (j, k) = (j as usize, k as usize);
             let (u_p, u_g) = geo.normalised_roll(s);
             // Outside the path the corner sits at the profile's end: the tables clamp u to [0, 1].
             let profile_error = self.profiles.pair_error(j, u_p, k, u_g);
             let faulty_tooth = self.fault.as_ref().is_some_and(|f| k as u32 == f.tooth);
             let pair = match zone {
                 Zone::Path => {
-                    let mut pair = Pair { kind: PairKind::Path, dir: NOMINAL, stiffness: self.stiffness.pair.eval(s), profile_error, offset: 0.0 };
+                    let mut pair = Pair { kind: PairKind::Path, dir: NOMINAL as u8, stiffness: self.stiffness.pair.eval(s), profile_error, offset: 0.0 };
                     if let Some(f) = self.fault.as_ref().filter(|f| faulty_tooth && s >= f.active.0 && s <= f.active.1) {
                         let mut ferr = f.displacement_error.eval(s);
                         // Interpolating next to an unreachable grid point: treat as unreachable.
@@ -372,11 +434,11 @@ impl Simulation {
                             ferr = NO_CONTACT;
                         }
                         let psi = f.contact_angle.eval(s);
-                        pos.normals[FAULT] = Normal { angle: psi, pinion_arm: geo.pinion.base, gear_arm: f.gear_arm.eval(s) };
+                        pos.normals[FAULT] = Normal::from_angle(psi, geo.pinion.base, f.gear_arm.eval(s));
                         pos.present[FAULT] = true;
                         pos.fault_angle = psi;
                         pos.fault_error = ferr;
-                        pair.dir = FAULT;
+                        pair.dir = FAULT as u8;
                         pair.offset = ferr;
                     }
                     pair
@@ -388,23 +450,23 @@ impl Simulation {
                     } else {
                         (&corner.recess, RECESS, PairKind::RecessCorner)
                     };
-                    pos.normals[dir] = Normal { angle: side.contact_angle.eval(s), pinion_arm: side.pinion_arm.eval(s), gear_arm: side.gear_arm.eval(s) };
+                    let v = side.table.eval(s);
+                    pos.normals[dir] = Normal { sin: v[SIN], cos: v[COS], pinion_arm: v[PINION_ARM], gear_arm: v[GEAR_ARM] };
                     pos.present[dir] = true;
                     let blocked = faulty_tooth && side.blocked_for_fault(s);
-                    let offset = if blocked { NO_CONTACT } else { -side.gap.eval(s) };
-                    Pair { kind, dir, stiffness: side.stiffness, profile_error, offset }
+                    let offset = if blocked { NO_CONTACT } else { -v[GAP] };
+                    Pair { kind, dir: dir as u8, stiffness: side.stiffness, profile_error, offset }
                 }
                 Zone::Outside => unreachable!(),
             };
             pos.pairs[slot] = pair;
         }
-        pos
     }
 
     /// Participation of each active mode in a contact normal: delta = sin psi (x_p - x_g) +
     /// cos psi (y_p - y_g) + R_p phi_p - R_g phi_g (the same gradient as `mesh_direction`).
     fn participation(&self, nrm: &Normal, out: &mut [f64; NDOF]) {
-        let (s, c) = nrm.angle.sin_cos();
+        let (s, c) = (nrm.sin, nrm.cos);
         let r = &self.rows;
         for a in 0..self.modes.len() {
             out[a] = s * (r[PINION_X][a] - r[GEAR_X][a]) + c * (r[PINION_Y][a] - r[GEAR_Y][a]) + nrm.pinion_arm * r[PINION_ROT][a]
@@ -415,13 +477,17 @@ impl Simulation {
     /// Modal participation of every present normal (the nominal one precomputed).
     fn participations(&self, pos: &MeshPosition) -> [[f64; NDOF]; MAX_DIRS] {
         let mut c = [[0.0; NDOF]; MAX_DIRS];
+        self.participations_into(&pos.present, &pos.normals, &mut c);
+        c
+    }
+
+    fn participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut [[f64; NDOF]; MAX_DIRS]) {
         c[NOMINAL][..self.modes.len()].copy_from_slice(&self.b_nom);
         for d in 1..MAX_DIRS {
-            if pos.present[d] {
-                self.participation(&pos.normals[d], &mut c[d]);
+            if present[d] {
+                self.participation(&normals[d], &mut c[d]);
             }
         }
-        c
     }
 
     /// Static equilibrium for the current inputs at the current mesh position (docs/model.md §6).
@@ -429,6 +495,7 @@ impl Simulation {
         let na = self.modes.len();
         let w2: Vec<f64> = self.modes.iter().map(|&i| self.system.omega[i].powi(2)).collect();
         let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        *self.pos = pos;
         let c = self.participations(&pos);
         let tb = self.state.inputs.brake_torque;
         let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
@@ -536,16 +603,21 @@ impl Simulation {
     /// compression) and the rest is stepped again, up to MAX_SPLITS times.
     fn step(&mut self, h: f64) {
         let cache = self.cache.take().expect("coefficients set");
-        let next = self.substep(&self.state, h, &cache);
+        let mut next = self.next.take().expect("step buffer");
+        self.substep(&self.state, h, &cache, &mut next);
         self.cache = Some(cache);
         self.finish_piece(next, h, 0);
     }
 
-    fn finish_piece(&mut self, next: State, h: f64, depth: u32) {
+    fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32) {
         if depth < MAX_SPLITS {
-            if let Some((theta, kinematic)) = self.first_event(&self.state, &next) {
+            if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos) {
                 let first = self.fresh_coefficients(theta * h);
-                self.state = self.substep(&self.state, theta * h, &first);
+                let mut spare = self.spare.take().expect("step buffer");
+                self.substep(&self.state, theta * h, &first, &mut spare);
+                std::mem::swap(&mut self.state, &mut spare.state);
+                std::mem::swap(&mut self.pos, &mut spare.pos);
+                self.spare = Some(spare);
                 if let Some((index, travel)) = kinematic {
                     // Land exactly after the zone change; the displacement is continuous, the
                     // force may jump: start the rest of the step from its right-hand limit.
@@ -555,12 +627,14 @@ impl Simulation {
                 }
                 let rest_h = (1.0 - theta) * h;
                 let rest = self.fresh_coefficients(rest_h);
-                let next = self.substep(&self.state, rest_h, &rest);
+                self.substep(&self.state, rest_h, &rest, &mut next);
                 self.finish_piece(next, rest_h, depth + 1);
                 return;
             }
         }
-        self.state = next;
+        std::mem::swap(&mut self.state, &mut next.state);
+        std::mem::swap(&mut self.pos, &mut next.pos);
+        self.next = Some(next);
     }
 
     /// The mesh position just after the pair `m` slots old at `index` passes the zone boundary
@@ -593,6 +667,7 @@ impl Simulation {
     fn refresh_mesh_force(&mut self) {
         let na = self.modes.len();
         let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        *self.pos = pos;
         let c = self.participations(&pos);
         let st = &self.state;
         let mut y = [0.0; MAX_DIRS];
@@ -615,7 +690,7 @@ impl Simulation {
 
     /// Fraction of the step at which its first event happens, if one lies inside it, and for a
     /// zone change the exact mesh position just after it.
-    fn first_event(&self, s0: &State, s1: &State) -> Option<(f64, Option<(i64, f64)>)> {
+    fn first_event(&self, s0: &State, p0: &MeshPosition, s1: &State, p1: &MeshPosition) -> Option<(f64, Option<(i64, f64)>)> {
         const EDGE: f64 = 1e-9;
         let pb = self.geo.base_pitch;
         let shift = s1.mesh_index - s0.mesh_index;
@@ -624,8 +699,7 @@ impl Simulation {
         let mut kin: Option<(f64, i64, f64)> = None;
         // A pair changes zone where the travel passes a boundary modulo the base pitch.
         if delta != 0.0 {
-            for &bound in &self.bounds {
-                let e = bound.rem_euclid(pb);
+            for (&bound, &e) in self.bounds.iter().zip(&self.thresholds) {
                 let k = (s0.mesh_travel - e) / pb;
                 let target = if delta > 0.0 { e + pb * (k.floor() + 1.0) } else { e + pb * (k.ceil() - 1.0) };
                 let theta = (target - s0.mesh_travel) / delta;
@@ -645,8 +719,6 @@ impl Simulation {
             !(0..MAX_PAIRS as i64).contains(&j) || a.eval.piece(i) == b.eval.piece(j as usize)
         });
         if !unchanged {
-            let p0 = self.mesh_at(s0.mesh_index, s0.mesh_travel);
-            let p1 = self.mesh_at(s1.mesh_index, s1.mesh_travel);
             for i in 0..p0.n {
                 let j = i as i64 + shift;
                 if j < 0 || j >= p1.n as i64 {
@@ -670,12 +742,13 @@ impl Simulation {
     }
 
     /// The state after a step of length h from `from` (coefficients for h in `cache`).
-    fn substep(&self, from: &State, h: f64, cache: &StepCache) -> State {
+    fn substep(&self, from: &State, h: f64, cache: &StepCache, out: &mut Buf) {
         let na = self.modes.len();
         let omega = from.inputs.motor_speed;
         let tb = from.inputs.brake_torque;
         let pb = self.geo.base_pitch;
-        let mut st = from.clone();
+        let st = &mut *out.state;
+        *st = *from;
         // Rigid-body kinematics: the mesh advances with the motor angle.
         st.motor_angle += omega * h;
         st.mesh_travel += self.geo.pinion.base * omega * h;
@@ -697,12 +770,69 @@ impl Simulation {
             eta_f[a] = c.a[0][0] * st.eta[a] + c.a[0][1] * st.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext;
             v_f[a] = c.a[1][0] * st.eta[a] + c.a[1][1] * st.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext;
         }
-        let pos = self.mesh_at(st.mesh_index, st.mesh_travel);
-        let c = self.participations(&pos);
-        let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
-        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+        let pos = &mut *out.pos;
+        self.mesh_at_into(st.mesh_index, st.mesh_travel, pos);
+        let corners = pos.present[APPROACH] || pos.present[RECESS];
+        let mut c = [[0.0; NDOF]; MAX_DIRS];
+        // Corner pairs carry load a small share of the time. First solve without them; if their
+        // exact end-of-step compressions are then all <= 0 they are open, contribute nothing to
+        // the other equations, and the reduced solution is the full one. Else solve with all.
+        // The end of the step for a solution: free response plus the departure force's.
+        let apply = |st: &mut State, c: &[[f64; NDOF]; MAX_DIRS], sol: &Solution| {
+            for a in 0..na {
+                let co = &cache.coeff[a];
+                let fm: f64 = (0..MAX_DIRS).filter(|&d| pos.present[d]).map(|d| c[d][a] * sol.p[d]).sum();
+                st.eta[a] = eta_f[a] + co.b1[0] * fm;
+                st.eta_dot[a] = v_f[a] + co.b1[1] * fm;
+                st.mesh_modal[a] = fm;
+            }
+        };
+        let sol = if corners {
+            let mut reduced = pos.pairs;
+            for p in reduced[..pos.n].iter_mut().filter(|p| p.kind != PairKind::Path) {
+                *p = EMPTY;
+            }
+            let present = [true, pos.present[FAULT], false, false];
+            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, &eta_f, cache, &mut c);
+            apply(st, &c, &sol);
+            let q = IN_PLANE.map(|d| self.dof(d, &st.eta));
+            for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
+                sol.y[d] = in_plane_approach(&pos.normals[d], &q);
+            }
+            let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
+            if closed {
+                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, cache, &mut c);
+                apply(st, &c, &sol);
+            }
+            sol
+        } else {
+            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, cache, &mut c);
+            apply(st, &c, &sol);
+            sol
+        };
+        st.solution = sol;
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
+    }
+
+    /// The implicit mesh-force solve of one step over the normals present in `pos`, with their
+    /// modal participations.
+    #[allow(clippy::too_many_arguments)]
+    fn coupled_solve(
+        &self,
+        pairs: &[Pair],
+        present: &[bool; MAX_DIRS],
+        normals: &[Normal; MAX_DIRS],
+        eta_f: &[f64; NDOF],
+        cache: &StepCache,
+        c: &mut [[f64; NDOF]; MAX_DIRS],
+    ) -> Solution {
+        let na = self.modes.len();
+        self.participations_into(present, normals, c);
+        let mut cp = Coupling { k_mean: self.stiffness.mean, present: *present, ..Default::default() };
+        for d in (0..MAX_DIRS).filter(|&d| present[d]) {
             cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
-            for e in (d..MAX_DIRS).filter(|&e| pos.present[e]) {
+            for e in (d..MAX_DIRS).filter(|&e| present[e]) {
                 let v = if d == NOMINAL && e == NOMINAL {
                     cache.a00
                 } else {
@@ -712,18 +842,7 @@ impl Simulation {
                 cp.a[e][d] = v;
             }
         }
-        let sol = mesh_force::solve(&self.law, &pos.pairs[..pos.n], &cp);
-        for a in 0..na {
-            let co = &cache.coeff[a];
-            let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
-            st.eta[a] = eta_f[a] + co.b1[0] * fm;
-            st.eta_dot[a] = v_f[a] + co.b1[1] * fm;
-            st.mesh_modal[a] = fm;
-        }
-        st.solution = sol;
-        st.fault_angle = pos.fault_angle;
-        st.fault_error = pos.fault_error;
-        st
+        mesh_force::solve(&self.law, pairs, &cp)
     }
 
     /// Every pair that can touch now, with its geometry and force.
@@ -747,7 +866,7 @@ impl Simulation {
             .filter(|&i| pos.pairs[i].stiffness > 0.0)
             .map(|i| {
                 let p = &pos.pairs[i];
-                let nrm = &pos.normals[p.dir];
+                let nrm = &pos.normals[p.dir as usize];
                 let (force, piece) = match y {
                     Some(y) => {
                         let (f, _, piece) = self.law.pair_force(p, y);
@@ -757,8 +876,8 @@ impl Simulation {
                 };
                 PairReport {
                     kind: p.kind,
-                    roll: pos.rolls[i],
-                    direction: mesh_direction(nrm.angle, nrm.pinion_arm, nrm.gear_arm),
+                    roll: self.geo.s_start + travel + (i as f64 - 1.0) * self.geo.base_pitch,
+                    direction: nrm.direction(),
                     stiffness: p.stiffness,
                     drive_offset: p.reachable().then_some(p.profile_error + p.offset),
                     back_offset: (p.kind == PairKind::Path && self.law.model == super::parameters::ContactModel::Unilateral)
@@ -806,12 +925,11 @@ impl Simulation {
         let gear_acc = [a(GEAR_X), a(GEAR_Y), a(GEAR_Z)];
         let sol = &st.solution;
         let alpha = self.geo.pressure_angle;
-        let pos = self.mesh_at(st.mesh_index, st.mesh_travel);
+        let pos = &self.pos;
         let (mut fx, mut fy) = (0.0, 0.0);
         for d in 0..MAX_DIRS {
-            let (s, c) = pos.normals[d].angle.sin_cos();
-            fx += sol.eval.force[d] * s;
-            fy += sol.eval.force[d] * c;
+            fx += sol.eval.force[d] * pos.normals[d].sin;
+            fy += sol.eval.force[d] * pos.normals[d].cos;
         }
         // Angle of the resultant's line; a back-flank resultant points the other way along it.
         let contact_angle = if fx == 0.0 && fy == 0.0 {
@@ -859,10 +977,7 @@ impl Simulation {
         let pb = self.geo.base_pitch;
         let index = (total / pb).floor();
         let pos = self.mesh_at(index as i64, total - index * pb);
-        let g: [Vec13; MAX_DIRS] = std::array::from_fn(|d| {
-            let n = &pos.normals[d];
-            mesh_direction(n.angle, n.pinion_arm, n.gear_arm)
-        });
+        let g: [Vec13; MAX_DIRS] = std::array::from_fn(|d| pos.normals[d].direction());
         let mut y = [0.0; MAX_DIRS];
         for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
             y[d] = g[d].dot(q);

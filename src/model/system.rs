@@ -31,8 +31,15 @@ pub const BRAKE_ROT: usize = 12;
 /// centre: delta = r_bp phi_p - R_g phi_g + (x_p - x_g) sin psi + (y_p - y_g) cos psi.
 /// The mesh's generalised force on the DOFs is -F times this vector.
 pub fn mesh_direction(psi: f64, pinion_base: f64, gear_arm: f64) -> Vec13 {
-    let mut g = Vec13::zeros();
     let (s, c) = psi.sin_cos();
+    mesh_direction_sc(s, c, pinion_base, gear_arm)
+}
+
+/// `mesh_direction` from sin psi and cos psi, with any pinion arm (a normal tangent to the gear's
+/// base circle has pinion arm a cos psi - r_bg).
+pub fn mesh_direction_sc(s: f64, c: f64, pinion_arm: f64, gear_arm: f64) -> Vec13 {
+    let mut g = Vec13::zeros();
+    let pinion_base = pinion_arm;
     g[PINION_X] = s;
     g[PINION_Y] = c;
     g[PINION_ROT] = pinion_base;

@@ -86,3 +86,44 @@ pub fn integrate(rule: &[(f64, f64)], panels: usize, a: f64, b: f64, mut f: impl
     }
     0.5 * h * sum
 }
+
+/// N functions tabulated on one uniform grid, stored interleaved: one index computation and one
+/// cache line per lookup of all N (the corner tables of docs/model.md §5.1).
+#[derive(Clone, Debug)]
+pub struct UniformTableN<const N: usize> {
+    x0: f64,
+    inv_dx: f64,
+    values: Vec<[f64; N]>,
+}
+
+impl<const N: usize> UniformTableN<N> {
+    pub fn from_values(x0: f64, x1: f64, values: Vec<[f64; N]>) -> Self {
+        assert!(values.len() >= 2 && x1 > x0);
+        UniformTableN { x0, inv_dx: (values.len() - 1) as f64 / (x1 - x0), values }
+    }
+
+    /// Linear interpolation of all N, clamped to the end values outside the range.
+    #[inline]
+    pub fn eval(&self, x: f64) -> [f64; N] {
+        let t = (x - self.x0) * self.inv_dx;
+        let last = self.values.len() - 1;
+        if t <= 0.0 {
+            return self.values[0];
+        }
+        let i = t as usize;
+        if i >= last {
+            return self.values[last];
+        }
+        let f = t - i as f64;
+        let (a, b) = (&self.values[i], &self.values[i + 1]);
+        std::array::from_fn(|k| a[k] + (b[k] - a[k]) * f)
+    }
+
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+}
