@@ -1,5 +1,6 @@
-//! MODEL §7: the fixed-step integrator converges, agrees with an independent adaptive
-//! Runge–Kutta integrator, and splits any interval into internal steps.
+//! docs/model.md §7: the fixed-step integrator converges (one smooth run; ensembles over seeds
+//! where impacts make single runs chaotic), agrees with an independent adaptive Runge–Kutta
+//! integrator, and splits any interval into internal steps.
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::model::system::*;
 use geardyn::model::{Inputs, Parameters, Simulation};
@@ -7,12 +8,13 @@ use ode_solvers::dop_shared::OutputType;
 use ode_solvers::{Dop853, SVector, System as OdeSystem};
 use std::f64::consts::PI;
 
-/// SA of vibration.acceleration_y over the gear revolution (MODEL §9): settle 0.3 s, then z_p
-/// whole gear revolutions, read at 25 kHz. Returns (RMS, kurtosis).
+/// SA of vibration.acceleration_y over the gear revolution (docs/model.md §9): settle 0.3 s, then
+/// z_p whole gear revolutions, read at 25 kHz whatever the solver step. Returns (RMS, kurtosis).
 fn sa_moments(p: Parameters) -> (f64, f64) {
+    let (zp, zg) = (p.pinion.teeth as f64, p.gear.teeth as f64);
     let mut sim = Simulation::new(p).unwrap();
     let dt = 4e-5;
-    let t_end = 0.3 + 18.0 * 2.0 * PI / (Inputs::default().motor_speed * 17.0 / 49.0);
+    let t_end = 0.3 + (zp + 1.0) * 2.0 * PI / (Inputs::default().motor_speed * zp / zg);
     let (mut ang, mut acc) = (vec![], vec![]);
     while sim.time() < t_end {
         sim.advance(dt, Inputs::default()).unwrap();
@@ -21,37 +23,90 @@ fn sa_moments(p: Parameters) -> (f64, f64) {
         acc.push(o.vibration_acceleration[1]);
     }
     let (sa, revs) = synchronous_average(&ang, &acc, 1024, ang[(0.3 / dt) as usize]).unwrap();
-    assert!(revs >= 17);
+    assert!(revs as f64 >= zp);
     (rms(&sa), kurtosis(&sa))
 }
 
-fn halved(d: f64) -> ((f64, f64), (f64, f64)) {
-    let p = Parameters::set_a().with_fault(d);
-    let mut half = p.clone();
-    half.solver_step = p.solver_step / 2.0;
-    (sa_moments(p), sa_moments(half))
+fn mean_std(x: &[f64]) -> (f64, f64) {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() as f64 - 1.0);
+    (m, v.sqrt())
+}
+
+/// SA moments of many runs, on every core (each run is independent and deterministic).
+fn moments_parallel(sets: Vec<Parameters>) -> Vec<(f64, f64)> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let out = std::sync::Mutex::new(vec![(0.0, 0.0); sets.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(p) = sets.get(i) else { break };
+                let r = sa_moments(p.clone());
+                out.lock().unwrap()[i] = r;
+            });
+        }
+    });
+    out.into_inner().unwrap()
+}
+
+/// docs/model.md §7 for runs with impacts: over 12 seeds, halving the default step changes the
+/// mean SA RMS and the mean kurtosis by less than 2 % and less than a tenth of their standard
+/// deviation over the seeds.
+fn ensemble_converges(name: &str, base: Parameters) {
+    let h = base.solver_step;
+    let runs = |step: f64| {
+        let sets = (0..12).map(|seed| {
+            let mut p = base.clone().with_seed(seed);
+            p.solver_step = step;
+            p
+        });
+        moments_parallel(sets.collect())
+    };
+    let (a, b) = (runs(h), runs(h / 2.0));
+    for (what, f) in [("RMS", 0usize), ("kurtosis", 1)] {
+        let pick = |r: &[(f64, f64)]| r.iter().map(|x| if f == 0 { x.0 } else { x.1 }).collect::<Vec<_>>();
+        let ((m1, s1), (m2, _)) = (mean_std(&pick(&a)), mean_std(&pick(&b)));
+        println!("{name}: mean {what} {m1:.4} -> {m2:.4} ({:+.2} %, {:+.3} sd)", (m2 / m1 - 1.0) * 100.0, (m2 - m1) / s1);
+        assert!((m2 / m1 - 1.0).abs() < 0.02, "{name}: mean {what} {m1} -> {m2}");
+        assert!((m2 - m1).abs() < 0.1 * s1, "{name}: mean {what} moved {} of a seed sd {s1}", m2 - m1);
+    }
 }
 
 #[test]
-fn halving_the_step_changes_healthy_sa_rms_and_kurtosis_by_less_than_half_a_percent() {
-    let ((r1, k1), (r2, k2)) = halved(0.0);
-    println!("healthy: RMS {r1:.3} -> {r2:.3}, kurtosis {k1:.4} -> {k2:.4}");
+fn ensemble_sa_converges_at_the_default_step_set_a() {
+    ensemble_converges("set A healthy", Parameters::set_a());
+    ensemble_converges("set A F3", Parameters::set_a().with_fault(3e-3));
+}
+
+#[test]
+fn ensemble_sa_converges_at_the_default_step_set_b() {
+    ensemble_converges("set B healthy", Parameters::set_b());
+    ensemble_converges("set B F3", Parameters::set_b().with_fault(3e-3));
+}
+
+#[test]
+fn smooth_runs_converge_to_half_a_percent_at_the_default_step() {
+    // Ideal involutes: the pair stays in contact and one run has a step-converged SA.
+    let p = Parameters::set_a().with_profile_errors(false);
+    let mut half = p.clone();
+    half.solver_step /= 2.0;
+    let ((r1, k1), (r2, k2)) = (sa_moments(p), sa_moments(half));
+    println!("smooth: RMS {r1:.3} -> {r2:.3}, kurtosis {k1:.4} -> {k2:.4}");
     assert!((r2 / r1 - 1.0).abs() < 0.005, "RMS {r1} -> {r2}");
     assert!((k2 / k1 - 1.0).abs() < 0.005, "kurtosis {k1} -> {k2}");
 }
 
 #[test]
-fn faulty_sa_signature_is_robust_to_the_step() {
-    // d = 3 mm on set A rattles: the fault opens ~0.35 mm of free flight and the impact sequence
-    // that follows passes grazing contacts, so its SA kurtosis has no step-converged value
-    // (+-15 % between 3e-7 and 1.6e-7 s; README, "Integration"). What must hold at any step is the
-    // signature: RMS within 2 %, kurtosis far above healthy.
-    let ((r1, k1), (r2, k2)) = halved(3e-3);
-    let (_, k_healthy) = sa_moments(Parameters::set_a());
-    println!("d = 3 mm: RMS {r1:.3} -> {r2:.3} ({:+.2} %), kurtosis {k1:.3} -> {k2:.3} ({:+.2} %)",
-        (r2 / r1 - 1.0) * 100.0, (k2 / k1 - 1.0) * 100.0);
-    assert!((r2 / r1 - 1.0).abs() < 0.02, "RMS {r1} -> {r2}");
-    assert!(k1 > 5.0 * k_healthy && k2 > 5.0 * k_healthy, "{k1} {k2} vs healthy {k_healthy}");
+fn the_smooth_criterion_bites_at_1e_minus_5_s() {
+    // The same check at 1e-5 s fails (+1.4 % RMS measured): the tests above can fail.
+    let mut p = Parameters::set_a().with_profile_errors(false);
+    p.solver_step = 1e-5;
+    let mut half = p.clone();
+    half.solver_step /= 2.0;
+    let ((r1, _), (r2, _)) = (sa_moments(p), sa_moments(half));
+    assert!((r2 / r1 - 1.0).abs() > 0.005, "RMS {r1} -> {r2}");
 }
 
 /// The in-plane equations of motion in physical coordinates, straight from M, C, K and the
