@@ -5,16 +5,21 @@ Sets A (17/49, DIN 10) and B (17/38, DIN 7), healthy and F1..F5 (d = 1.5, 2.5, 3
 six seeds each. Each run lasts the settling time plus z_p gear revolutions; the FMU computes the
 synchronous average of vibration.acceleration_y online and reports its indicators (sa.*).
 
+The contact laws run side by side (docs/model.md §5): the default, unilateral contact with tip
+corners touching outside the path of contact; unilateral without corner contact; and linear, the
+paper group's published simplification. The laws' names and values come from the FMU's own
+ContactModel enumeration. --contact picks one.
+
 Writes to the output folder (default out/paper_study):
-  runs.csv                 every run's indicators
-  figure_sa.png            the SA of every case, one seed (as the paper's Figure 12)
-  figure_rms_kurtosis.png  RMS against kurtosis over the seeds, per set (as Figure 14)
+  runs.csv                 every run's indicators, with its contact law
+  figure_sa.png            the SA of every case, one seed, per law (as the paper's Figure 12)
+  figure_rms_kurtosis.png  RMS against kurtosis over the seeds, per set and law (as Figure 14)
   detectability.md/.csv    per set and indicator, the smallest fault whose values all lie outside
-                           the healthy values, beside the paper's findings
+                           the healthy values, one column per law, beside the paper's findings
   pod.png                  (with --seeds >= 20) probability of detection against fault diameter
 
     .venv/bin/python examples/paper_study.py [--out DIR] [--seeds N] [--grades 7,10] [--scheduler ADDRESS]
-                                             [--contact unilateral|linear]
+                                             [--contact all|unilateral|unilateral-no-corner|linear]
 
 Runs go on Dask: a LocalCluster on this machine by default, or an existing cluster with
 --scheduler (its workers need fmpy and read the FMU from the same path).
@@ -46,6 +51,28 @@ INDICATORS = ["rms", "kurtosis", "crest_factor", "fm0", "fm4", "m6a", "m8a", "en
 PAPER = {"A": {"simulation": "LQF1 masked", "experiment": "F3"}, "B": {"simulation": "F1", "experiment": "F1"}}
 
 
+def contact_laws(fmu=FMU):
+    """The study's contact laws, {name: start values}, built from the FMU's ContactModel
+    enumeration: each law of the table, and the unilateral law once more without corner contact."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu))
+    items = next(t.items for t in md.typeDefinitions if t.name == "ContactModel")
+    laws = {}
+    for item in items:
+        value = int(item.value)
+        if item.name == "unilateral":
+            laws["unilateral"] = {"mesh.contact_model": value, "mesh.corner_contact": True}
+            laws["unilateral-no-corner"] = {"mesh.contact_model": value, "mesh.corner_contact": False}
+        else:
+            laws[item.name] = {"mesh.contact_model": value, "mesh.corner_contact": False}
+    return laws
+
+
+LAW_LABELS = {"unilateral": "unilateral + corner contact (default)", "unilateral-no-corner": "unilateral, no corner contact",
+              "linear": "linear (paper group's code)"}
+
+
 def start_values(gear_set, grade, diameter, seed, set_b=None, extra=None):
     values = {}
     if gear_set == "B":
@@ -62,7 +89,7 @@ def duration(gear_set):
     return SETTLE + (zp + 1.05) * revolution  # z_p whole revolutions after the first boundary
 
 
-def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None):
+def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None, law=""):
     """One run: the FMU's online SA indicators at the end. Cheap: few communication steps."""
     from fmpy import simulate_fmu
 
@@ -70,7 +97,7 @@ def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None)
     names = ["sa." + k for k in INDICATORS] + ["sa.revolutions"]
     r = simulate_fmu(fmu, stop_time=stop, output_interval=stop / 20, start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
                      output=names)
-    row = {"set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
+    row = {"law": law, "set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
            "revolutions": int(r["sa.revolutions"][-1])}
     row.update({k: float(r["sa." + k][-1]) for k in INDICATORS})
     return row
@@ -113,10 +140,11 @@ def _task(kind, *args):
     return run_case(*args) if kind == "indicators" else sa_waveform(*args)
 
 
-def detectable(rows, gear_set, grade, indicator):
+def detectable(rows, gear_set, grade, indicator, law=None):
     """Smallest fault whose values all lie outside the range of the healthy values."""
     def values(case):
-        return [r[indicator] for r in rows if r["set"] == gear_set and r["grade"] == grade and r["case"] == case]
+        return [r[indicator] for r in rows if r["set"] == gear_set and r["grade"] == grade and r["case"] == case
+                and (law is None or r.get("law") == law)]
 
     healthy = values("H")
     for case, _ in FAULTS[1:]:
@@ -126,7 +154,7 @@ def detectable(rows, gear_set, grade, indicator):
     return "none"
 
 
-def write_outputs(rows, waves, grades_by_set, out, seeds):
+def write_outputs(rows, waves, grades_by_set, out, seeds, laws):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -138,85 +166,95 @@ def write_outputs(rows, waves, grades_by_set, out, seeds):
         w.writeheader()
         w.writerows(rows)
 
-    # Figure 12: SA of every case, one seed.
+    # Figure 12: SA of every case, one seed, a row per set, grade and law.
     combos = [(s, g) for s in SETS for g in grades_by_set[s]]
-    fig, axes = plt.subplots(len(combos), len(FAULTS), figsize=(3 * len(FAULTS), 2.4 * len(combos)), sharex=True, squeeze=False)
-    for i, (s, g) in enumerate(combos):
-        lim = max(np.max(np.abs(waves[(s, g, c)])) for c, _ in FAULTS)
+    panels = [(s, g, law) for s, g in combos for law in laws]
+    fig, axes = plt.subplots(len(panels), len(FAULTS), figsize=(3 * len(FAULTS), 2.4 * len(panels)), sharex=True, squeeze=False)
+    for i, (s, g, law) in enumerate(panels):
+        lim = max(np.max(np.abs(waves[(law, s, g, c)])) for c, _ in FAULTS)
         for j, (c, d) in enumerate(FAULTS):
-            sa = waves[(s, g, c)]
+            sa = waves[(law, s, g, c)]
             ax = axes[i, j]
             ax.plot(np.arange(len(sa)) * 360 / len(sa), sa, lw=0.6)
             ax.set_ylim(-1.05 * lim, 1.05 * lim)
-            ax.set_title(f"{s} DIN {g} {c}" + (f" ({d * 1e3:g} mm)" if d else ""), fontsize=9)
+            ax.set_title(f"{s} DIN {g} {c}" + (f" ({d * 1e3:g} mm)" if d else "") + f"\n{law}", fontsize=8)
             if j == 0:
                 ax.set_ylabel("SA of acc_y [m/s²]")
-            if i == len(combos) - 1:
+            if i == len(panels) - 1:
                 ax.set_xlabel("gear angle [deg]")
-    fig.suptitle("Synchronous average over the gear revolution, seed 0 (cf. paper Figure 12)")
+    fig.suptitle("Synchronous average over the gear revolution, seed 0, per contact law (cf. paper Figure 12)")
     fig.tight_layout()
-    fig.savefig(out / "figure_sa.png", dpi=110)
+    fig.savefig(out / "figure_sa.png", dpi=90)
     plt.close(fig)
 
-    # Figure 14: RMS against kurtosis over the seeds.
-    fig, axes = plt.subplots(1, len(combos), figsize=(6 * len(combos), 4.5), squeeze=False)
+    # Figure 14: RMS against kurtosis over the seeds; a panel per set and law, shared axes per set.
+    fig, axes = plt.subplots(len(laws), len(combos), figsize=(6 * len(combos), 4.2 * len(laws)), squeeze=False)
     colors = plt.cm.viridis(np.linspace(0, 0.95, len(FAULTS)))
-    for i, (s, g) in enumerate(combos):
-        ax = axes[0, i]
-        for (c, d), col in zip(FAULTS, colors):
-            sel = [r for r in rows if r["set"] == s and r["grade"] == g and r["case"] == c]
-            ax.scatter([r["kurtosis"] for r in sel], [r["rms"] for r in sel], color=col, s=18, label=c + (f" {d * 1e3:g} mm" if d else " healthy"))
-        ax.set_xscale("log")
-        ax.set_xlabel("kurtosis of SA")
-        ax.set_ylabel("RMS of SA [m/s²]")
-        ax.set_title(f"{SETS[s]['label']}, DIN {g}, {seeds} seeds (cf. Figure 14)")
-        ax.legend(fontsize=8)
+    for i, law in enumerate(laws):
+        for j, (s, g) in enumerate(combos):
+            ax = axes[i, j]
+            for (c, d), col in zip(FAULTS, colors):
+                sel = [r for r in rows if r["law"] == law and r["set"] == s and r["grade"] == g and r["case"] == c]
+                ax.scatter([r["kurtosis"] for r in sel], [r["rms"] for r in sel], color=col, s=18, label=c + (f" {d * 1e3:g} mm" if d else " healthy"))
+            ax.set_xscale("log")
+            ax.set_xlabel("kurtosis of SA")
+            ax.set_ylabel("RMS of SA [m/s²]")
+            ax.set_title(f"{SETS[s]['label']}, DIN {g}, {seeds} seeds\n{LAW_LABELS.get(law, law)}", fontsize=10)
+            ax.legend(fontsize=7)
+    fig.suptitle("RMS against kurtosis of the SA (cf. paper Figure 14)")
     fig.tight_layout()
-    fig.savefig(out / "figure_rms_kurtosis.png", dpi=110)
+    fig.savefig(out / "figure_rms_kurtosis.png", dpi=90)
     plt.close(fig)
 
-    # Detectability table.
+    # Detectability table: a column per law.
     table = []
     for s, g in combos:
         for ind in INDICATORS:
-            row = {"set": s, "grade": g, "indicator": ind, "geardyn": detectable(rows, s, g, ind)}
-            if g == SETS[s]["grade"]:
-                row.update({"paper_simulation": PAPER[s]["simulation"], "paper_experiment": PAPER[s]["experiment"]})
-            else:
-                row.update({"paper_simulation": "", "paper_experiment": ""})
+            row = {"set": s, "grade": g, "indicator": ind}
+            row.update({law: detectable(rows, s, g, ind, law) for law in laws})
+            paper = PAPER[s] if g == SETS[s]["grade"] else {"simulation": "", "experiment": ""}
+            row.update({"paper_simulation": paper["simulation"], "paper_experiment": paper["experiment"]})
             table.append(row)
     with open(out / "detectability.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(table[0].keys()))
         w.writeheader()
         w.writerows(table)
-    lines = [f"Smallest fault whose {seeds} values all lie outside the {seeds} healthy values (GearDyn), "
+    lines = [f"Smallest fault whose {seeds} values all lie outside the {seeds} healthy values (GearDyn, per contact law), "
              "beside the paper's findings (§4.2: simulation masked LQF1; experiments showed HQ from F1, LQ from F3).", "",
-             "| set | DIN | indicator | GearDyn | paper, simulation | paper, experiment |", "|---|---|---|---|---|---|"]
+             "| set | DIN | indicator | " + " | ".join(f"GearDyn, {law}" for law in laws) + " | paper, simulation | paper, experiment |",
+             "|---|---|---|" + "---|" * len(laws) + "---|---|"]
     for t in table:
-        lines.append(f"| {t['set']} | {t['grade']} | {t['indicator']} | {t['geardyn']} | {t['paper_simulation']} | {t['paper_experiment']} |")
+        lines.append(f"| {t['set']} | {t['grade']} | {t['indicator']} | " + " | ".join(t[law] for law in laws)
+                     + f" | {t['paper_simulation']} | {t['paper_experiment']} |")
     md = "\n".join(lines) + "\n"
-    (out / "detectability.md").write_text(md)
 
     # Probability of detection at a false-alarm rate fixed on the healthy runs (kurtosis).
     if seeds >= 20:
         far = 0.05
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for s, g in combos:
-            healthy = [r["kurtosis"] for r in rows if r["set"] == s and r["grade"] == g and r["case"] == "H"]
-            thr = float(np.quantile(healthy, 1 - far))
-            ds, pod = [], []
-            for c, d in FAULTS[1:]:
-                v = [r["kurtosis"] for r in rows if r["set"] == s and r["grade"] == g and r["case"] == c]
-                ds.append(d * 1e3)
-                pod.append(np.mean(np.array(v) > thr))
-            ax.plot(ds, pod, "o-", label=f"set {s}, DIN {g}")
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        styles = ["o-", "s--", "^:"]
+        pod_lines = ["", f"Probability of detection by kurtosis at {far:.0%} false alarms ({seeds} seeds):", "",
+                     "| law | set | DIN | " + " | ".join(c for c, _ in FAULTS[1:]) + " |", "|---|---|---|" + "---|" * (len(FAULTS) - 1)]
+        for law, style in zip(laws, styles):
+            for s, g in combos:
+                healthy = [r["kurtosis"] for r in rows if r["law"] == law and r["set"] == s and r["grade"] == g and r["case"] == "H"]
+                thr = float(np.quantile(healthy, 1 - far))
+                ds, pod = [], []
+                for c, d in FAULTS[1:]:
+                    v = [r["kurtosis"] for r in rows if r["law"] == law and r["set"] == s and r["grade"] == g and r["case"] == c]
+                    ds.append(d * 1e3)
+                    pod.append(float(np.mean(np.array(v) > thr)))
+                ax.plot(ds, pod, style, label=f"set {s}, DIN {g}, {law}")
+                pod_lines.append(f"| {law} | {s} | {g} | " + " | ".join(f"{x:.2f}" for x in pod) + " |")
         ax.set_xlabel("fault diameter [mm]")
         ax.set_ylabel(f"probability of detection (kurtosis, {far:.0%} false alarms)")
         ax.set_ylim(-0.02, 1.02)
-        ax.legend()
+        ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(out / "pod.png", dpi=110)
         plt.close(fig)
+        md += "\n".join(pod_lines) + "\n"
+    (out / "detectability.md").write_text(md)
     return md
 
 
@@ -226,23 +264,27 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, default=6, help="gear pairs per case (paper: 6)")
     ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
     ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
-    ap.add_argument("--contact", choices=["unilateral", "linear"], default="unilateral",
-                    help="mesh.contact_model (linear: the paper group's published simplification)")
+    ap.add_argument("--contact", default="all",
+                    help="contact law: all (side by side), unilateral (the default, with corner contact), "
+                         "unilateral-no-corner, or linear (the paper group's published simplification)")
     ap.add_argument("--fmu", default=str(FMU))
     args = ap.parse_args(argv)
-    extra = {"mesh.contact_model": 1 if args.contact == "unilateral" else 2}
+    table = contact_laws(args.fmu)
+    if args.contact != "all" and args.contact not in table:
+        ap.error(f"--contact {args.contact}: the FMU knows {', '.join(['all', *table])}")
+    laws = list(table) if args.contact == "all" else [args.contact]
 
     grades = {s: ([int(g) for g in args.grades.split(",")] if args.grades else [SETS[s]["grade"]]) for s in SETS}
     set_b = json.loads(SET_B.read_text())
-    jobs = [(s, g, c, d, seed) for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
-    wave_jobs = [(s, g, c, d) for s in SETS for g in grades[s] for c, d in FAULTS]
+    jobs = [(law, s, g, c, d, seed) for law in laws for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
+    wave_jobs = [(law, s, g, c, d) for law in laws for s in SETS for g in grades[s] for c, d in FAULTS]
     t0 = time.time()
-    tasks = [("indicators", args.fmu, s, g, c, d, seed, set_b, extra) for s, g, c, d, seed in jobs]
-    tasks += [("waveform", args.fmu, s, g, d, 0, set_b, extra) for s, g, c, d in wave_jobs]
+    tasks = [("indicators", args.fmu, s, g, c, d, seed, set_b, table[law], law) for law, s, g, c, d, seed in jobs]
+    tasks += [("waveform", args.fmu, s, g, d, 0, set_b, table[law]) for law, s, g, c, d in wave_jobs]
     results = dask_map(_task, tasks, args.scheduler)
     rows = results[: len(jobs)]
-    waves = {(s, g, c): w for (s, g, c, _), w in zip(wave_jobs, results[len(jobs):])}
-    md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds)
+    waves = {(law, s, g, c): w for (law, s, g, c, _), w in zip(wave_jobs, results[len(jobs):])}
+    md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds, laws)
     print(md)
     print(f"{len(rows)} runs in {time.time() - t0:.0f} s; wrote {args.out}")
 

@@ -22,5 +22,6 @@ def test_the_study_writes_its_figures_and_table(tmp_path, fmu_path):
     for name in ["runs.csv", "figure_sa.png", "figure_rms_kurtosis.png", "detectability.md", "detectability.csv"]:
         assert (tmp_path / name).stat().st_size > 0, name
     lines = (tmp_path / "runs.csv").read_text().splitlines()
-    assert len(lines) == 1 + 2 * 6 * 2  # header + sets x cases x seeds
+    assert len(lines) == 1 + 3 * 2 * 6 * 2  # header + laws x sets x cases x seeds
+    assert "GearDyn, linear" in (tmp_path / "detectability.md").read_text()
     assert "| B | 7 | kurtosis |" in (tmp_path / "detectability.md").read_text()

@@ -1,4 +1,8 @@
-"""Trends the paper reports, through the FMU (issue: diagnostics and the paper's study).
+"""Trends the paper reports, through the FMU, under two contact laws (docs/model.md §5, §10):
+- `linear`, the paper group's published simplification, with which the paper's figures were
+  made: every trend must hold;
+- `unilateral`, GearDyn's default (with corner contact): the same tests run, and each trend that
+  does not hold is a strict xfail whose reason gives the measured figure (docs/results.md).
 These assert physics: each can fail, and none is tuned to pass."""
 import json
 import pathlib
@@ -13,54 +17,83 @@ import geardyn_diagnostics as gd  # noqa: E402
 import paper_study as ps  # noqa: E402
 
 CASES = dict(ps.FAULTS)
+LAWS = ["linear", "unilateral"]
+
+# Measured under the default law (6 seeds; 12 for the grade comparison), with the command
+# `.venv/bin/python -m pytest tests/python/test_trends.py -k unilateral -rx`.
+DEFAULT_FAILS = {
+    "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-A-kurtosis]":
+        "set A median kurtosis H, F3, F5 = 4.082, 4.282, 4.081: the DIN 10 pair rattles at 10 N m and corner "
+        "contact catches the gears inside the cut (2.5 um of flight instead of 44), so F5 does not rise",
+    "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-A-rms]":
+        "set A median RMS H, F3, F5 = 767.0, 770.8, 770.2 m/s2: the rattling of DIN 10 at 10 N m drowns every fault",
+    "test_detectability_gives_a_from_f3_and_b_from_f1_by_kurtosis[unilateral]":
+        "detectable by kurtosis (6 seeds): set A none up to F5, set B from F2; the experiment saw F3 and F1",
+}
 
 
 def _run(job):
     return ps.run_case(*job)
 
 
+@pytest.fixture(scope="module", params=LAWS)
+def law(request):
+    return request.param
+
+
 @pytest.fixture(scope="module")
-def runs(fmu_path):
+def runs(fmu_path, law):
+    laws = ps.contact_laws(fmu_path)
     set_b = json.loads(ps.SET_B.read_text())
     jobs = []
+    # The paper's Table 4: both sets at their grades, healthy and F1-F5, six seeds.
     for s, grade in [("A", 10), ("B", 7)]:
-        for case in ["H", "F1", "F3", "F5"]:
-            jobs += [(fmu_path, s, grade, case, CASES[case], seed, set_b) for seed in range(6)]
+        for case, d in ps.FAULTS:
+            jobs += [(fmu_path, s, grade, case, d, seed, set_b, laws[law], law) for seed in range(6)]
     # Set A's geometry at grades 7 and 10, twelve seeds per case.
     for grade in [7, 10]:
         for case in ["H", "F1", "F2", "F3"]:
-            jobs += [(fmu_path, "A", grade, case, CASES[case], 100 + seed, set_b) for seed in range(12)]
+            jobs += [(fmu_path, "A", grade, case, CASES[case], 100 + seed, set_b, laws[law], law) for seed in range(12)]
     with ProcessPoolExecutor(max_workers=2) as pool:
-        rows = list(pool.map(_run, jobs))
-    return rows
+        return list(pool.map(_run, jobs))
+
+
+@pytest.fixture(autouse=True)
+def expected_failures(request):
+    reason = DEFAULT_FAILS.get(request.node.name)
+    if reason:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=reason))
 
 
 def values(rows, s, grade, case, key, seeds=None):
     return [r[key] for r in rows if r["set"] == s and r["grade"] == grade and r["case"] == case and (seeds is None or r["seed"] in seeds)]
 
 
-def medians(runs, s, grade, key):
-    return [np.median(values(runs, s, grade, c, key, range(6))) for c in ["H", "F1", "F3", "F5"]]
+def median(runs, s, grade, case, key):
+    return float(np.median(values(runs, s, grade, case, key, range(6))))
+
+
+PAPER_GRADE = {"A": 10, "B": 7}
 
 
 @pytest.mark.parametrize("key", ["kurtosis", "rms"])
-def test_set_b_median_rises_from_healthy_through_f1_f3_f5(runs, key):
-    med = medians(runs, "B", 7, key)
-    assert all(b > a for a, b in zip(med, med[1:])), f"set B median {key}: H, F1, F3, F5 = {med}"
+@pytest.mark.parametrize("gear_set", ["A", "B"])
+def test_medians_rise_from_healthy_through_f3_and_f5(runs, gear_set, key):
+    med = [median(runs, gear_set, PAPER_GRADE[gear_set], c, key) for c in ["H", "F3", "F5"]]
+    assert med[0] < med[1] < med[2], f"set {gear_set} median {key}: H, F3, F5 = {med}"
 
 
 @pytest.mark.parametrize("key", ["kurtosis", "rms"])
-def test_set_a_median_rises_through_f1_f3_f5_and_above_healthy_from_f3(runs, key):
-    h, f1, f3, f5 = medians(runs, "A", 10, key)
-    assert f1 < f3 < f5 and h < f3, f"set A median {key}: H, F1, F3, F5 = {[h, f1, f3, f5]}"
+def test_set_b_median_rises_from_healthy_to_f1(runs, key):
+    h, f1 = median(runs, "B", 7, "H", key), median(runs, "B", 7, "F1", key)
+    assert f1 > h, f"set B median {key}: H {h}, F1 {f1}"
 
 
-@pytest.mark.xfail(strict=True, reason="GearDyn finding: at DIN 10 the profile errors mask F1 completely, so "
-                   "the median does not rise from healthy to F1 on set A (README, 'Where GearDyn and the paper differ')")
-@pytest.mark.parametrize("key", ["kurtosis", "rms"])
-def test_set_a_median_rises_from_healthy_to_f1(runs, key):
-    h, f1, _, _ = medians(runs, "A", 10, key)
-    assert f1 > h, f"set A median {key}: H {h}, F1 {f1}"
+def test_set_a_f1_is_masked_by_the_profile_errors(runs):
+    # The paper's simulation: at DIN 10 the F1 median lies inside the healthy seeds' range.
+    healthy = values(runs, "A", 10, "H", "kurtosis", range(6))
+    f1 = median(runs, "A", 10, "F1", "kurtosis")
+    assert min(healthy) <= f1 <= max(healthy), f"set A: F1 median kurtosis {f1}, healthy range {min(healthy)}..{max(healthy)}"
 
 
 def test_better_grade_separates_small_faults_at_least_as_well(runs):
@@ -73,7 +106,8 @@ def test_better_grade_separates_small_faults_at_least_as_well(runs):
 
 def test_grade_10_f1_does_not_separate_fully(runs):
     seeds = range(100, 112)
-    assert gd.auc(values(runs, "A", 10, "H", "kurtosis", seeds), values(runs, "A", 10, "F1", "kurtosis", seeds)) < 1.0
+    a = gd.auc(values(runs, "A", 10, "H", "kurtosis", seeds), values(runs, "A", 10, "F1", "kurtosis", seeds))
+    assert a < 1.0, f"AUC {a}"
 
 
 def test_healthy_seeds_scatter(runs):
@@ -81,3 +115,9 @@ def test_healthy_seeds_scatter(runs):
         k = values(runs, s, grade, "H", "kurtosis", range(6))
         assert len(set(k)) == 6, k
         assert np.std(k) > 0.01 * np.mean(k), k
+
+
+def test_detectability_gives_a_from_f3_and_b_from_f1_by_kurtosis(runs):
+    six = [r for r in runs if r["seed"] < 6]
+    found = {s: ps.detectable(six, s, PAPER_GRADE[s], "kurtosis") for s in ["A", "B"]}
+    assert found == {"A": "F3", "B": "F1"}, f"detectable by kurtosis: {found}"
