@@ -1,7 +1,9 @@
 """Where GearDyn and the paper differ: which modelling choice decides whether F1 shows on the
-high-quality set B (DIN 7)? F1 against healthy over six seeds, one choice changed at a time:
-load, half backlash, contact model, roughness points, and the signal averaged (the vibration sum
-or one gear's acceleration). Ideal involutes (no profile errors) are the reference.
+high-quality set B (DIN 7)? F1 against healthy over six seeds, one choice changed at a time from
+GearDyn's default (unilateral contact with corner contact, spline roughness, 10 N m): corner
+contact, the roughness interpolation, load (up to the ~110 N m the paper group's model
+effectively ran at, docs/model.md §10), half backlash, contact law, roughness points, and the
+signal averaged. Ideal involutes (no profile errors) are the reference.
 
 Writes out/sensitivity/sensitivity.csv, sensitivity.md (printed) and sensitivity.png.
 
@@ -22,14 +24,19 @@ import geardyn_diagnostics as gd  # noqa: E402
 import paper_study as ps  # noqa: E402
 
 # (label, start values changed, signal): the baseline is set B at DIN 7, 10 N m, b = 50 um,
-# unilateral contact, 50 roughness points, vibration.acceleration_y (the FMU's online SA).
+# unilateral contact with corner contact, 50 roughness points joined by a spline,
+# vibration.acceleration_y (the FMU's online SA).
 VARIANTS = [
-    ("baseline", {}, None),
+    ("baseline (default)", {}, None),
+    ("no corner contact", {"mesh.corner_contact": False}, None),
+    ("straight-line roughness", {"roughness_spline": False}, None),
+    ("no corner contact, straight-line roughness (the earlier model)", {"mesh.corner_contact": False, "roughness_spline": False}, None),
     ("load 40 N m", {"brake.torque": 40.0}, None),
-    ("load 100 N m", {"brake.torque": 100.0}, None),
+    ("load 110 N m (the paper group's effective load)", {"brake.torque": 110.0}, None),
     ("half backlash 10 um", {"mesh.half_backlash": 10e-6}, None),
     ("half backlash 200 um", {"mesh.half_backlash": 200e-6}, None),
     ("linear contact", {"mesh.contact_model": 2}, None),
+    ("linear contact, 110 N m", {"mesh.contact_model": 2, "brake.torque": 110.0}, None),
     ("roughness points 10", {"roughness_points": 10}, None),
     ("roughness points 200", {"roughness_points": 200}, None),
     ("signal: gear.acceleration_y", {}, "gear.acceleration_y"),
