@@ -8,7 +8,9 @@ fn main() {
     }
     let mut sim = Simulation::new(p).unwrap();
     let mut s = 0.0;
-    for _ in 0..(4.0f64 / 4e-5) as usize {
+    // SECONDS: simulated time (default 4 s); a short run suits valgrind --tool=callgrind.
+    let seconds: f64 = std::env::var("SECONDS").map(|s| s.parse().expect("seconds")).unwrap_or(4.0);
+    for _ in 0..(seconds / 4e-5) as usize {
         sim.advance(4e-5, Inputs::default()).unwrap();
         s += sim.outputs().vibration_acceleration[1];
     }

@@ -1,5 +1,5 @@
-//! The simulation value (MODEL §6–7): owns the state, advances by any interval under given
-//! inputs, and reports every output of MODEL §8.
+//! The simulation value (docs/model.md §6–7): owns the state, advances by any interval under given
+//! inputs, and reports every output of docs/model.md §8.
 //!
 //! Time integration: the linear system with the mean mesh stiffness is propagated exactly in modal
 //! coordinates (force linear over each step), and the mesh force's departure from that spring is
@@ -20,7 +20,7 @@ use super::profile_deviation::ProfileDeviations;
 use super::system::*;
 use super::tooth_fault::{ToothFault, NO_CONTACT};
 
-/// Inputs of MODEL §8, held constant over an interval.
+/// Inputs of docs/model.md §8, held constant over an interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
     /// rad/s
@@ -35,7 +35,7 @@ impl Default for Inputs {
     }
 }
 
-/// Every output of MODEL §8 at the current time. SI units.
+/// Every output of docs/model.md §8 at the current time. SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
     pub time: f64,
@@ -699,10 +699,22 @@ impl Simulation {
         let mut kin: Option<(f64, i64, f64)> = None;
         // A pair changes zone where the travel passes a boundary modulo the base pitch.
         if delta != 0.0 {
+            let t0 = s0.mesh_travel;
             for (&bound, &e) in self.bounds.iter().zip(&self.thresholds) {
-                let k = (s0.mesh_travel - e) / pb;
-                let target = if delta > 0.0 { e + pb * (k.floor() + 1.0) } else { e + pb * (k.ceil() - 1.0) };
-                let theta = (target - s0.mesh_travel) / delta;
+                // The next travel at which it passes e (t0 and e both lie in [0, pb)): comparisons
+                // give what (t0 - e) / pb rounded towards the motion would, without a division.
+                let target = if delta > 0.0 {
+                    if t0 < e { e } else { e + pb }
+                } else if t0 > e {
+                    e
+                } else {
+                    e - pb
+                };
+                let dist = target - t0;
+                if dist.abs() >= delta.abs() {
+                    continue;
+                }
+                let theta = dist / delta;
                 if theta > 0.0 && theta < 1.0 && theta < first {
                     first = theta;
                     // The pair at the boundary: travel target + m pb = bound.
