@@ -1,4 +1,4 @@
-//! Prints the fault tables' summary for the paper's fault diameters (MODEL §4.2).
+//! Prints the fault tables' summary for the paper's fault diameters (docs/model.md §4.2).
 //! Run: cargo run --release --example fault
 use geardyn::model::{Geometry, Parameters, ToothFault};
 

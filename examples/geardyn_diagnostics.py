@@ -1,4 +1,4 @@
-"""Vibration diagnostics on plain sampled signals (MODEL §9, FORMULAS F).
+"""Vibration diagnostics on plain sampled signals (docs/model.md §9, docs/model.md appendix F).
 
 The same definitions as the FMU's online indicators (src/diagnostics): a Python synchronous
 average of the FMU's sampled output, taken at the solver step, matches the FMU's `sa.*` values.

@@ -1,4 +1,4 @@
-"""The paper's study through the FMU (MODEL §10, paper Table 4): which fault is detectable on
+"""The paper's study through the FMU (docs/model.md §10, paper Table 4): which fault is detectable on
 gears of a given quality?
 
 Sets A (17/49, DIN 10) and B (17/38, DIN 7), healthy and F1..F5 (d = 1.5, 2.5, 3.0, 3.5, 4.0 mm),

@@ -1,4 +1,4 @@
-//! Prints the mesh stiffness of set A and set B and its ratio to ISO 6336-1 method B (MODEL §2).
+//! Prints the mesh stiffness of set A and set B and its ratio to ISO 6336-1 method B (docs/model.md §2).
 //! Run: cargo run --release --example stiffness
 use geardyn::model::{mesh_stiffness::iso6336_stiffness, Geometry, MeshStiffness, Parameters};
 

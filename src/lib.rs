@@ -1,4 +1,4 @@
-//! GearDyn: dynamic model of a spur gear transmission (MODEL.md), and its FMI 2.0 FMU.
+//! GearDyn: dynamic model of a spur gear transmission (docs/model.md), and its FMI 2.0 FMU.
 //!
 //! - `model`: the physics, knowing nothing of FMI;
 //! - `diagnostics`: signal processing on plain signals;

@@ -1,4 +1,4 @@
-//! MODEL §9 diagnostics on signals whose answers are known by hand.
+//! docs/model.md §9 diagnostics on signals whose answers are known by hand.
 use geardyn::diagnostics::indicators::{difference, fm0, indicators, na4, regular, residual};
 use geardyn::diagnostics::*;
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! MODEL §5–6: balances of the dynamics, modal damping, robustness under extreme valid inputs.
+//! docs/model.md §5–6: balances of the dynamics, modal damping, robustness under extreme valid inputs.
 use geardyn::model::system::NDOF;
 use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
 use nalgebra::DMatrix;

@@ -29,7 +29,7 @@ fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
     let vrs: HashSet<_> = vars.iter().map(|v| v.vr).collect();
     assert_eq!(names.len(), vars.len());
     assert_eq!(vrs.len(), vars.len());
-    // A sample of MODEL §8, one per group.
+    // A sample of docs/model.md §8, one per group.
     for n in ["motor.speed", "brake.torque", "pinion.teeth", "gear.bore_radius", "pinion.tilt_stiffness", "mesh.contact_model",
         "profile_errors", "fault.depth_ratio", "seed", "solver.step", "mesh.frequency", "gear.Err", "vibration.acceleration_z",
         "mesh.pairs_in_contact", "mesh.in_contact", "motor.torque", "brake.speed", "fault.displacement_error"] {

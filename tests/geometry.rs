@@ -1,4 +1,4 @@
-//! MODEL §1: contact ratio of sets A and B, and the errors for impossible gear pairs.
+//! docs/model.md §1: contact ratio of sets A and B, and the errors for impossible gear pairs.
 use geardyn::model::{Geometry, Parameters};
 
 #[test]
@@ -11,7 +11,7 @@ fn contact_ratio_of_sets_a_and_b() {
 
 #[test]
 fn contact_ratio_matches_the_textbook_formula() {
-    // FORMULAS A, written independently of Geometry: (sqrt(ra1^2-rb1^2)+sqrt(ra2^2-rb2^2)-a sin a)/(pi m cos a)
+    // docs/model.md appendix A, written independently of Geometry: (sqrt(ra1^2-rb1^2)+sqrt(ra2^2-rb2^2)-a sin a)/(pi m cos a)
     let p = Parameters::set_a();
     let (m, al) = (p.module, p.pressure_angle);
     let r = |z: f64| (m * z / 2.0 + m, m * z / 2.0 * al.cos());
@@ -20,7 +20,7 @@ fn contact_ratio_matches_the_textbook_formula() {
         / (std::f64::consts::PI * m * al.cos());
     let g = Geometry::new(&p).unwrap();
     assert!((g.contact_ratio - eps).abs() < 1e-12);
-    // Roll distances of one contact point add to a sin(alpha) (MODEL §1).
+    // Roll distances of one contact point add to a sin(alpha) (docs/model.md §1).
     assert!((g.gear_roll(g.s_start) - g.gear.roll_distance(g.gear.tip)).abs() < 1e-15);
 }
 

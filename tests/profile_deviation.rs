@@ -1,4 +1,4 @@
-//! MODEL §3: seeded per-tooth deviations, their statistics, and the off switch.
+//! docs/model.md §3: seeded per-tooth deviations, their statistics, and the off switch.
 use geardyn::model::profile_deviation::{GradeTolerances, ProfileDeviations, UniformStream};
 use geardyn::model::Parameters;
 

@@ -1,4 +1,4 @@
-//! MODEL §4: the fault from exact involute geometry.
+//! docs/model.md §4: the fault from exact involute geometry.
 use geardyn::model::{Geometry, Parameters, ToothFault};
 
 fn fault(d_mm: f64) -> ToothFault {
@@ -15,7 +15,7 @@ fn healthy_gear_has_no_fault() {
 
 #[test]
 fn small_cut_matches_the_sagitta_formula() {
-    // (d/2)^2/2 (1/rho_p + 1/rho_g), rho = roll distances at the pitch point (MODEL §4.2).
+    // (d/2)^2/2 (1/rho_p + 1/rho_g), rho = roll distances at the pitch point (docs/model.md §4.2).
     let p = Parameters::set_a();
     let g = Geometry::new(&p).unwrap();
     let (rho_p, rho_g) = (g.pinion.roll_distance(g.pinion.pitch), g.gear.roll_distance(g.gear.pitch));

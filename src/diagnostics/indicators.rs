@@ -1,4 +1,4 @@
-//! Condition indicators of a synchronous average (MODEL §9, FORMULAS F), on a plain waveform of
+//! Condition indicators of a synchronous average (docs/model.md §9, docs/model.md appendix F), on a plain waveform of
 //! one shaft revolution whose gear has `mesh_order` teeth.
 //!
 //! Signals, by removing spectral orders of the SA (and their mirrors):

@@ -1,4 +1,4 @@
-//! Diagnostics on plain signals (MODEL §9): synchronous average in the angle domain and the
+//! Diagnostics on plain signals (docs/model.md §9): synchronous average in the angle domain and the
 //! statistical moments of a waveform. Knows nothing of the gear model.
 
 use std::f64::consts::PI;

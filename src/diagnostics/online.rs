@@ -1,4 +1,4 @@
-//! The synchronous average computed online, sample by sample, in the angle domain (MODEL §9).
+//! The synchronous average computed online, sample by sample, in the angle domain (docs/model.md §9).
 //! It resamples exactly as `synchronous_average` does: the same grid angles, the same linear
 //! interpolation between the samples around each, the same summation order; so an online result
 //! equals the batch result of the same samples.

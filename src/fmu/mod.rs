@@ -15,7 +15,7 @@ use variables::{ParamKind, ReadKind};
 pub struct GearDynFmu {
     sim: Simulation,
     /// Online synchronous average of vibration.acceleration_y over the gear revolution, sampled
-    /// at every internal step (MODEL §9), and its indicators at its last whole revolution.
+    /// at every internal step (docs/model.md §9), and its indicators at its last whole revolution.
     sa: OnlineSynchronousAverage,
     indicators: Indicators,
 }

@@ -1,4 +1,4 @@
-//! GearDyn's variable table (MODEL §8): the single source of truth for value references, the
+//! GearDyn's variable table (docs/model.md §8): the single source of truth for value references, the
 //! modelDescription.xml, the start values and the get/set mapping. Start values are taken from
 //! `Parameters::set_a()` and `Inputs::default()`, so the FMU's defaults are the library's.
 
@@ -42,12 +42,12 @@ pub enum ReadKind {
     Integer(fn(&Outputs) -> i32),
     Boolean(fn(&Outputs) -> bool),
     Calculated(fn(&Simulation) -> f64),
-    /// An indicator of the online synchronous average (MODEL §9).
+    /// An indicator of the online synchronous average (docs/model.md §9).
     Sa(fn(&Indicators) -> f64),
     SaRevolutions,
 }
 
-/// Parameters of the online synchronous average (MODEL §9): FMU-side, not physics.
+/// Parameters of the online synchronous average (docs/model.md §9): FMU-side, not physics.
 pub const SA_SETTLE_TIME: (&str, u32, f64) = ("sa.settle_time", 90, 0.3);
 pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
 
@@ -86,7 +86,7 @@ const M: Option<&str> = Some("m");
 const MM: Option<&str> = Some("mm");
 const UM: Option<&str> = Some("um");
 
-/// Every parameter of MODEL §8, in interface order.
+/// Every parameter of docs/model.md §8, in interface order.
 pub fn parameters() -> Vec<Param> {
     vec![
         int!("pinion.teeth", 10, [5.0, 1000.0], "number of pinion teeth (driving gear)", |p| p.pinion.teeth, u32),

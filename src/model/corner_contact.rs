@@ -4,7 +4,7 @@
 //! over the pair's (virtual) pinion roll distance s outside the path.
 //!
 //! The gap is measured along the facing involute's normal with the parallel-curve property of
-//! involutes (FORMULAS A, as for the fault in `tooth_fault.rs`): the involute of the flank's family
+//! involutes (docs/model.md appendix A, as for the fault in `tooth_fault.rs`): the involute of the flank's family
 //! through the corner Q and the flank itself are `r_b (angle difference)` apart along their common
 //! normal. That normal is tangent to the flank gear's base circle, so the arm on the flank's gear is
 //! its base radius; the other arm is `a cos(psi) - r_b` (the line passes between the centres).

@@ -1,4 +1,4 @@
-//! Gear geometry (MODEL §1): radii, path of contact, base pitch and contact ratio.
+//! Gear geometry (docs/model.md §1): radii, path of contact, base pitch and contact ratio.
 
 use super::parameters::{ParameterError, Parameters};
 use std::f64::consts::PI;
@@ -30,7 +30,7 @@ impl GearRadii {
         (r * r - self.base * self.base).max(0.0).sqrt()
     }
 
-    /// Half tooth angle on the base circle, `pi/(2z) + inv(alpha)` (FORMULAS A).
+    /// Half tooth angle on the base circle, `pi/(2z) + inv(alpha)` (docs/model.md appendix A).
     pub fn half_base_angle(&self, pressure_angle: f64) -> f64 {
         PI / (2.0 * self.teeth as f64) + involute(pressure_angle)
     }
@@ -140,7 +140,7 @@ impl Geometry {
         self.line_of_action() - s
     }
 
-    /// Normalised roll distance u in [0, 1] of the pinion and the gear flank at pinion roll s (MODEL §3).
+    /// Normalised roll distance u in [0, 1] of the pinion and the gear flank at pinion roll s (docs/model.md §3).
     pub fn normalised_roll(&self, s: f64) -> (f64, f64) {
         let u = (s - self.s_start) / self.length;
         (u, 1.0 - u)

@@ -1,4 +1,4 @@
-//! Tooth-pair stiffness by the potential energy method (MODEL §2, FORMULAS B): bending, shear and
+//! Tooth-pair stiffness by the potential energy method (docs/model.md §2, docs/model.md appendix B): bending, shear and
 //! axial compression of each tooth as a non-uniform cantilever, the Sainsot–Velex–Duverger fillet
 //! foundation, and Hertz contact. Tabulated once over the path of contact.
 
@@ -29,7 +29,7 @@ impl ToothCompliance {
     }
 }
 
-/// Sainsot fillet-foundation coefficients: rows L*, M*, P*, Q*; columns A..F (FORMULAS B).
+/// Sainsot fillet-foundation coefficients: rows L*, M*, P*, Q*; columns A..F (docs/model.md appendix B).
 const SAINSOT: [[f64; 6]; 4] = [
     [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
     [60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086],
@@ -58,7 +58,7 @@ impl Tooth {
 
     /// Half tooth angle at the root circle. Where the root lies inside the base circle the flank
     /// continues as a straight radial-thickness section of half-thickness r_b sin(alpha2); its
-    /// angle at the root is alpha3 (FORMULAS B, straight section) [choice: FORMULAS B says alpha2;
+    /// angle at the root is alpha3 (docs/model.md appendix B, straight section) [choice: docs/model.md appendix B says alpha2;
     /// alpha3 is the angle of that same section at the root radius].
     fn root_half_angle(&self) -> f64 {
         let r = &self.radii;
@@ -90,7 +90,7 @@ impl Tooth {
         let mut c = ToothCompliance { bending, shear, axial, fillet: 0.0 };
         if r.root < r.base {
             // Straight section between root and base circle, half-thickness h = r_b sin(alpha2).
-            // FORMULAS B writes the shear and axial terms as d1/(E L sin a2), which is not
+            // docs/model.md appendix B writes the shear and axial terms as d1/(E L sin a2), which is not
             // dimensionless; the rectangular-section energy gives d1/(E L r_b sin a2).
             let a3 = (r.base * a2.sin() / r.root).asin();
             let d1 = r.base * a2.cos() - r.root * a3.cos();
@@ -169,8 +169,8 @@ impl MeshStiffness {
     }
 }
 
-/// ISO 6336-1 method B single-pair stiffness c' and mesh stiffness c_gamma_alpha (FORMULAS C), N/m
-/// for the given face width; the cross-check of MODEL §2.
+/// ISO 6336-1 method B single-pair stiffness c' and mesh stiffness c_gamma_alpha (docs/model.md appendix C), N/m
+/// for the given face width; the cross-check of docs/model.md §2.
 pub fn iso6336_stiffness(p: &Parameters, contact_ratio: f64) -> (f64, f64) {
     let (z1, z2) = (p.pinion.teeth as f64, p.gear.teeth as f64);
     let q = 0.04723 + 0.15551 / z1 + 0.25791 / z2; // no profile shift

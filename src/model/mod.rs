@@ -1,4 +1,4 @@
-//! The physics of MODEL §1–7. Knows nothing of FMI.
+//! The physics of docs/model.md §1–7. Knows nothing of FMI.
 pub mod geometry;
 pub mod mesh_stiffness;
 pub mod parameters;

@@ -1,4 +1,4 @@
-//! The parameter set of MODEL §1–7 and §8, with set A as default and set B as a preset.
+//! The parameter set of docs/model.md §1–7 and §8, with set A as default and set B as a preset.
 //! Every value is checked up front; an error names the parameter, its value and the allowed range.
 
 use std::fmt;
@@ -75,7 +75,7 @@ pub struct GearParameters {
     pub profile_cycles: f64,
 }
 
-/// Everything that defines one simulation (MODEL §1–7). Angles in rad, lengths in m.
+/// Everything that defines one simulation (docs/model.md §1–7). Angles in rad, lengths in m.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameters {
     pub pinion: GearParameters,
@@ -107,11 +107,11 @@ pub struct Parameters {
     pub solver_step: f64,
 }
 
-/// Default internal step (MODEL §7). Halving it changes the healthy set A SA RMS and kurtosis by
+/// Default internal step (docs/model.md §7). Halving it changes the healthy set A SA RMS and kurtosis by
 /// less than 0.5 % (tests/integration.rs); see the README on the faulty cases.
 pub const DEFAULT_SOLVER_STEP: f64 = 2.5e-6;
 
-/// Solid disc of the tip radius with the given polar inertia (MODEL §6 [choice]).
+/// Solid disc of the tip radius with the given polar inertia (docs/model.md §6 [choice]).
 pub fn disc_mass(polar_inertia: f64, tip_radius: f64) -> f64 {
     2.0 * polar_inertia / (tip_radius * tip_radius)
 }
@@ -162,7 +162,7 @@ impl Parameters {
         }
     }
 
-    /// Set B of the paper (Table 1, DIN 7): 17/38, m = 3 mm, masses 0.271 and 1.500 kg (MODEL §8).
+    /// Set B of the paper (Table 1, DIN 7): 17/38, m = 3 mm, masses 0.271 and 1.500 kg (docs/model.md §8).
     pub fn set_b() -> Self {
         let mut p = Self::set_a();
         p.module = 3e-3;
@@ -211,7 +211,7 @@ impl Default for Parameters {
 /// A parameter outside its allowed range, or a combination that makes no gear pair.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParameterError {
-    /// Interface name of the parameter (MODEL §8), e.g. `pinion.teeth`.
+    /// Interface name of the parameter (docs/model.md §8), e.g. `pinion.teeth`.
     pub name: String,
     pub value: f64,
     /// Human-readable allowed range, e.g. `[1, 12]` or `>= 18 (no interference)`.

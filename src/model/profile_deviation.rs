@@ -1,4 +1,4 @@
-//! Per-tooth profile deviations by precision grade (MODEL §3, paper eq. 1–3).
+//! Per-tooth profile deviations by precision grade (docs/model.md §3, paper eq. 1–3).
 //!
 //! Draw order (fixed; a seed names one gear pair on every machine and release): ChaCha8 seeded with
 //! `seed_from_u64(seed)`; pinion teeth 0..z_p-1, then gear teeth 0..z_g-1; per tooth f_Ha, f_f, n,

@@ -1,4 +1,4 @@
-//! The 13-DOF system of MODEL §6: rigid pinion and gear (x, y, z, two tilts, rotation each) and the
+//! The 13-DOF system of docs/model.md §6: rigid pinion and gear (x, y, z, two tilts, rotation each) and the
 //! brake's rotation; rotations are deviations from the rigid-body rotation the motor drives.
 //! Mass, stiffness (with the mean mesh stiffness), eigenmodes and modal damping.
 
@@ -11,7 +11,7 @@ pub const NDOF: usize = 13;
 pub type Mat = SMatrix<f64, NDOF, NDOF>;
 pub type Vec13 = SVector<f64, NDOF>;
 
-// DOF order. Gear rotation is positive in its driven sense (clockwise in the MODEL §0 frame).
+// DOF order. Gear rotation is positive in its driven sense (clockwise in the docs/model.md §0 frame).
 pub const PINION_X: usize = 0;
 pub const PINION_Y: usize = 1;
 pub const PINION_Z: usize = 2;
@@ -158,7 +158,7 @@ impl System {
         Mat::from_diagonal(&self.mass)
     }
 
-    /// Modal damping `C = M Phi diag(2 zeta omega) Phi^T M` (FORMULAS E).
+    /// Modal damping `C = M Phi diag(2 zeta omega) Phi^T M` (docs/model.md appendix E).
     pub fn damping_matrix(&self) -> Mat {
         let m = self.mass_matrix();
         let d = Mat::from_diagonal(&self.omega.map(|w| 2.0 * self.damping_ratio * w));

@@ -1,5 +1,5 @@
 //! A function tabulated once on a uniform grid and interpolated linearly: the physics tables of
-//! MODEL §2–4 are built at initialisation so the step loop does only lookups.
+//! docs/model.md §2–4 are built at initialisation so the step loop does only lookups.
 
 #[derive(Clone, Debug)]
 pub struct UniformTable {

@@ -1,11 +1,11 @@
-//! The tooth-face fault (MODEL §4): a cylindrical cut through the face width of one gear tooth, and
+//! The tooth-face fault (docs/model.md §4): a cylindrical cut through the face width of one gear tooth, and
 //! from exact involute geometry its displacement error, contact angle and gear-side arm over the
 //! faulty pair's passage, tabulated once.
 //!
-//! Frame (MODEL §0): pinion centre at the origin, gear centre at (a, 0), force on the gear along
+//! Frame (docs/model.md §0): pinion centre at the origin, gear centre at (a, 0), force on the gear along
 //! n = (sin alpha, cos alpha). Pinion involutes of the drive-flank family have base-circle origin
 //! angle `beta0(Q) = polar(Q) + inv(arccos(r_bp / |Q|))`; two of them are r_bp (beta0' - beta0)
-//! apart along their common normals (FORMULAS A). The pinion's flank at pinion roll s has
+//! apart along their common normals (docs/model.md appendix A). The pinion's flank at pinion roll s has
 //! `beta0 = -alpha + s / r_bp`, so the pinion must still advance `r_bp (beta0(Q) - beta0_flank)`
 //! to touch a point Q of the gear held at its conjugate position.
 
