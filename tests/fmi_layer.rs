@@ -102,7 +102,7 @@ fn instantiate() -> fmi2Component {
         componentEnvironment: std::ptr::null_mut::<c_void>(),
     }));
     let guid = std::ffi::CString::new(guid::<Panicky>()).unwrap();
-    let c = unsafe { imp::instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), callbacks, 0) };
+    let c = unsafe { imp::instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), callbacks, 0) };
     assert!(!c.is_null());
     c
 }

@@ -109,6 +109,11 @@ fn guid_follows_the_interface() {
     let mut described: Vec<_> = vars.to_vec();
     described[0].description = "another text";
     assert_eq!(g, interface_guid(info, &described), "descriptions are not interface");
+    // Nor are start values: one binary serves case FMUs with other defaults (fmi2::start_file).
+    let mut started: Vec<_> = vars.to_vec();
+    let i = table().index("fault.diameter");
+    started[i].start = geardyn::fmi2::Start::Real(3e-3);
+    assert_eq!(g, interface_guid(info, &started), "start values are not interface");
 }
 
 #[test]
@@ -155,4 +160,39 @@ fn contact_models_come_from_one_table_and_unknown_values_are_refused() {
     values.set(table().index("mesh.contact_model"), geardyn::fmi2::Value::Integer(3));
     let err = fmu::parameters_from(&values).unwrap_err().to_string();
     assert!(err.contains("mesh.contact_model = 3") && err.contains("1 = unilateral") && err.contains("2 = linear"), "{err}");
+}
+
+#[test]
+fn start_value_files_are_read_as_set_calls_would_check_them() {
+    use geardyn::fmi2::start_file::{parse, uri_to_path};
+    let enum_items = |t: &str| geardyn::fmi2::enum_items::<GearDynFmu>(t);
+    let ok = parse(table(), "# a case\nfault.diameter = 0.003\nmesh.contact_model = 2\nmesh.corner_contact = false\n\nseed = 7 # trailing\n", &enum_items).unwrap();
+    let names: Vec<&str> = ok.iter().map(|(i, _)| table().vars[*i].name).collect();
+    assert_eq!(names, ["fault.diameter", "mesh.contact_model", "mesh.corner_contact", "seed"]);
+    assert_eq!(ok[0].1, Value::Real(0.003));
+    assert_eq!(ok[2].1, Value::Boolean(false));
+    for (text, expected) in [
+        ("gear.grade = 0", "line 1: gear.grade = 0 is out of range: allowed [1, 12]"),
+        ("no.such = 1", "no variable named \"no.such\""),
+        ("mesh.force = 1", "mesh.force is not a parameter or an input"),
+        ("mesh.contact_model = 3", "mesh.contact_model = 3 is out of range: allowed [1, 2]"),
+        ("seed = 1.5", "is not an integer"),
+        ("fault.diameter 0.003", "expected `name = value`"),
+    ] {
+        let err = parse(table(), text, &enum_items).unwrap_err();
+        assert!(err.contains(expected), "{text}: {err}");
+    }
+    assert_eq!(uri_to_path("file:///tmp/a%20b/resources").unwrap(), std::path::PathBuf::from("/tmp/a b/resources"));
+    assert_eq!(uri_to_path("file:/tmp/r").unwrap(), std::path::PathBuf::from("/tmp/r"));
+    assert_eq!(uri_to_path("file://localhost/tmp/r").unwrap(), std::path::PathBuf::from("/tmp/r"));
+    assert!(uri_to_path("http://example/r").is_none());
+}
+
+#[test]
+fn a_case_description_changes_only_its_start_values() {
+    let base = fmu::model_description();
+    let case = geardyn::fmi2::model_description_with::<GearDynFmu>(&[("fault.diameter", Value::Real(0.003))]).unwrap();
+    let diff: Vec<(&str, &str)> = base.lines().zip(case.lines()).filter(|(a, b)| a != b).collect();
+    assert_eq!(diff.len(), 1, "{diff:?}");
+    assert!(diff[0].1.contains(r#"start="0.003""#), "{diff:?}");
 }

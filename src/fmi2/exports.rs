@@ -49,12 +49,12 @@ macro_rules! export_fmi2 {
                 name: fmi2String,
                 ty: fmi2Type,
                 guid: fmi2String,
-                _resources: fmi2String,
+                resources: fmi2String,
                 functions: *const fmi2CallbackFunctions,
                 _visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
-                unsafe { imp::instantiate::<M>(name, ty, guid, functions, logging_on) }
+                unsafe { imp::instantiate::<M>(name, ty, guid, resources, functions, logging_on) }
             }
 
             #[no_mangle]

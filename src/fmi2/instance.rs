@@ -37,6 +37,8 @@ pub struct Instance<M: CoSimulation> {
     categories: Vec<bool>,
     pub state: State,
     values: Values,
+    /// Start values: the table's, with those of the FMU's resources/start_values.txt applied.
+    defaults: Values,
     model: Option<M>,
     /// Parameter values the model was built from: it is rebuilt when they change.
     built_from: Option<Vec<Value>>,
@@ -168,6 +170,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
+    resources: fmi2String,
     functions: *const fmi2CallbackFunctions,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
@@ -182,7 +185,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
         };
         let name = unsafe { cstr(instance_name) }.unwrap_or("");
         let info = M::info();
-        let inst = Instance::<M> {
+        let mut inst = Instance::<M> {
             name: CString::new(name).unwrap_or_default(),
             logger,
             env: cb.componentEnvironment,
@@ -190,6 +193,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
             categories: vec![true; info.log_categories.len()],
             state: State::Instantiated,
             values: M::table().start_values(),
+            defaults: M::table().start_values(),
             model: None,
             built_from: None,
             time: 0.0,
@@ -211,6 +215,24 @@ pub unsafe fn instantiate<M: CoSimulation>(
             g => {
                 inst.error(&format!("fmi2Instantiate: GUID {:?} does not match this FMU's {expected}", g.unwrap_or("NULL")));
                 return std::ptr::null_mut();
+            }
+        }
+        // Start values shipped with this FMU (a case of a cross-check tree) become its defaults.
+        let location = unsafe { cstr(resources) }.and_then(super::start_file::uri_to_path);
+        if let Some(file) = location.map(|dir| dir.join(super::start_file::FILE)).filter(|f| f.is_file()) {
+            let parsed = std::fs::read_to_string(&file)
+                .map_err(|e| format!("cannot read {}: {e}", file.display()))
+                .and_then(|text| super::start_file::parse(M::table(), &text, &|t| super::enum_items::<M>(t)));
+            match parsed {
+                Ok(overrides) => {
+                    inst.defaults = super::start_file::defaults(M::table(), &overrides);
+                    inst.values = inst.defaults.clone();
+                    inst.info(&format!("fmi2Instantiate: {} start values from {}", overrides.len(), file.display()));
+                }
+                Err(e) => {
+                    inst.error(&format!("fmi2Instantiate: {e}"));
+                    return std::ptr::null_mut();
+                }
             }
         }
         inst.info(&format!("fmi2Instantiate: {} instantiated", info.model_identifier));
@@ -289,7 +311,7 @@ pub fn terminate<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
 }
 
 pub fn reset<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
-    inst.values = M::table().start_values();
+    inst.values = inst.defaults.clone();
     inst.model = None;
     inst.built_from = None;
     inst.time = 0.0;

@@ -6,6 +6,7 @@ pub mod exports;
 /// The FMI 2.0 C types (fmi-sys bindings of the official headers).
 pub use fmi_sys::fmi2 as sys;
 pub mod instance;
+pub mod start_file;
 pub mod state_machine;
 pub mod variables;
 
@@ -38,6 +39,10 @@ impl VariableTable {
     }
     pub fn index_of_vr(&self, vr: u32) -> Option<usize> {
         self.by_vr.get(&vr).copied()
+    }
+    /// Index by name, None when no variable has it.
+    pub fn lookup(&self, name: &str) -> Option<usize> {
+        self.by_name.get(name).copied()
     }
     /// Index by name; panics on a name not in the table (a programming error, caught in tests).
     pub fn index(&self, name: &str) -> usize {
@@ -110,6 +115,29 @@ pub trait CoSimulation: Sized + 'static {
 /// modelDescription.xml of a model.
 pub fn model_description<M: CoSimulation>() -> String {
     variables::model_description(M::info(), M::table().vars)
+}
+
+/// modelDescription.xml with other start values for some parameters and inputs (a case FMU of a
+/// cross-check tree); `start_file::render` of the same pairs is the file the binary reads.
+pub fn model_description_with<M: CoSimulation>(overrides: &[(&str, Value)]) -> Result<String, String> {
+    let table = M::table();
+    let text = start_file::render(overrides);
+    let parsed = start_file::parse(table, &text, &|t| enum_items::<M>(t))?;
+    let mut vars: Vec<Variable> = table.vars.to_vec();
+    for (i, v) in parsed {
+        vars[i].start = match v {
+            Value::Real(x) => Start::Real(x),
+            Value::Integer(x) => Start::Integer(x),
+            Value::Boolean(x) => Start::Boolean(x),
+            Value::String(_) => return Err(format!("{}: string start values cannot be overridden", vars[i].name)),
+        };
+    }
+    Ok(variables::model_description(M::info(), &vars))
+}
+
+/// The values of an enumeration type's items, for checks.
+pub fn enum_items<M: CoSimulation>(type_name: &str) -> Option<Vec<i32>> {
+    M::info().enum_types.iter().find(|e| e.name == type_name).map(|e| e.items.iter().map(|i| i.1).collect())
 }
 
 pub fn guid<M: CoSimulation>() -> String {

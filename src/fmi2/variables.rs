@@ -103,16 +103,17 @@ pub struct ModelInfo {
     pub enum_types: &'static [EnumType],
 }
 
-/// GUID from everything in the interface but the descriptions (two FNV-1a 64-bit hashes), so it
-/// changes whenever the interface does, and only then.
+/// GUID from everything in the interface but the descriptions and the start values (two FNV-1a
+/// 64-bit hashes), so it changes whenever the interface does, and only then. Start values are
+/// left out so that one binary serves FMUs with other defaults (see `start_file`).
 pub fn interface_guid(info: &ModelInfo, vars: &[Variable]) -> String {
     let mut text = String::new();
     let _ = write!(text, "{}|{}|", info.model_name, info.model_identifier);
     for v in vars {
         let _ = write!(
             text,
-            "{}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?};",
-            v.name, v.vr, v.ty, v.causality, v.variability, v.start, v.unit, v.display_unit, v.min, v.max
+            "{}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?};",
+            v.name, v.vr, v.ty, v.causality, v.variability, v.unit, v.display_unit, v.min, v.max
         );
     }
     for e in info.enum_types {

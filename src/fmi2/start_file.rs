@@ -1,0 +1,108 @@
+//! Start values shipped with an FMU in `resources/start_values.txt`, one `name = value` a line
+//! (`#` starts a comment). One binary then serves FMUs whose modelDescription.xml declares other
+//! defaults, such as the cases of a cross-check tree: the packer writes the same values into
+//! both, and the instance takes them as its defaults (also for fmi2Reset). The interface GUID
+//! leaves start values out for the same reason.
+
+use super::{Causality, Value, VarType, Variable, VariableTable, Values};
+use std::path::PathBuf;
+
+/// The file's name inside `resources/`.
+pub const FILE: &str = "start_values.txt";
+
+/// The local path of a `file:` URI as FMI 2.0 passes fmuResourceLocation (`file:///p`, `file:/p`,
+/// with %XX escapes). None for another scheme.
+pub fn uri_to_path(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:"))?;
+    // file://localhost/p and file:///p both name /p.
+    let rest = rest.strip_prefix("localhost").unwrap_or(rest);
+    let bytes = rest.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            if let Some(b) = std::str::from_utf8(&bytes[i + 1..i + 3]).ok().and_then(|h| u8::from_str_radix(h, 16).ok()) {
+                out.push(b);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    Some(PathBuf::from(String::from_utf8(out).ok()?))
+}
+
+/// Parse the text of a start-values file against the table; every value is checked as a set call
+/// would check it (settable causality, type, range, enumeration items).
+pub fn parse(table: &VariableTable, text: &str, enum_items: &dyn Fn(&str) -> Option<Vec<i32>>) -> Result<Vec<(usize, Value)>, String> {
+    let mut out = Vec::new();
+    for (n, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let at = |msg: String| format!("{FILE} line {}: {msg}", n + 1);
+        let (name, value) = line.split_once('=').ok_or_else(|| at(format!("expected `name = value`, found {line:?}")))?;
+        let (name, value) = (name.trim(), value.trim());
+        let i = table.lookup(name).ok_or_else(|| at(format!("no variable named {name:?}")))?;
+        let v: &Variable = &table.vars[i];
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            return Err(at(format!("{name} is not a parameter or an input")));
+        }
+        let bad = |what: &str| at(format!("{name} = {value:?} is not {what}"));
+        let parsed = match v.ty {
+            VarType::Real => Value::Real(value.parse::<f64>().map_err(|_| bad("a real number"))?),
+            VarType::Integer | VarType::Enumeration(_) => Value::Integer(value.parse::<i32>().map_err(|_| bad("an integer"))?),
+            VarType::Boolean => Value::Boolean(match value {
+                "true" | "1" => true,
+                "false" | "0" => false,
+                _ => return Err(bad("true or false")),
+            }),
+            VarType::String => Value::String(value.to_string()),
+        };
+        let x = match parsed {
+            Value::Real(x) => Some(x),
+            Value::Integer(x) => Some(x as f64),
+            _ => None,
+        };
+        if let Some(x) = x {
+            if !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+                return Err(at(format!("{name} = {x} is out of range: allowed {}", v.range_text())));
+            }
+            if let VarType::Enumeration(t) = v.ty {
+                if let Some(items) = enum_items(t) {
+                    if !items.contains(&(x as i32)) {
+                        return Err(at(format!("{name} = {x} is not an item of {t}: allowed {items:?}")));
+                    }
+                }
+            }
+        }
+        out.push((i, parsed));
+    }
+    Ok(out)
+}
+
+/// The table's start values with a file's values applied.
+pub fn defaults(table: &VariableTable, overrides: &[(usize, Value)]) -> Values {
+    let mut v = table.start_values();
+    for (i, x) in overrides {
+        v.set(*i, x.clone());
+    }
+    v
+}
+
+/// The file's text for a list of (name, value) pairs, as the packer writes it.
+pub fn render(pairs: &[(&str, Value)]) -> String {
+    let mut s = String::from("# Start values of this FMU (read by the binary at fmi2Instantiate).\n");
+    for (name, v) in pairs {
+        let text = match v {
+            Value::Real(x) => format!("{x:?}"),
+            Value::Integer(x) => x.to_string(),
+            Value::Boolean(x) => x.to_string(),
+            Value::String(x) => x.clone(),
+        };
+        s.push_str(&format!("{name} = {text}\n"));
+    }
+    s
+}
