@@ -1,4 +1,5 @@
-//! A long run for profiling (perf record ./target/release/examples/profile_run).
+//! A long run for profiling: cargo build --profile profiling --example profile_run, then
+//! perf record ./target/profiling/examples/profile_run (the release profile is stripped).
 use geardyn::model::{Inputs, Parameters, Simulation};
 fn main() {
     let mut p = Parameters::set_a().with_fault(3e-3);

@@ -2,6 +2,11 @@
 //! modelDescription.xml, binaries/linux64/GearDyn.so and documentation/index.html, with the
 //! set B start values beside it as `target/fmu/GearDyn_setB.json`.
 //! Run: cargo run --release -p fmu-build
+//!
+//! `-- --case-fmu OUT.fmu --start-values FILE` packs the binary of target/fmu/GearDyn.fmu (built
+//! before) as a case FMU: the file's `name = value` start values become the defaults of its
+//! modelDescription.xml and ship as resources/start_values.txt, which the binary applies at
+//! fmi2Instantiate (the cross-check tree, scripts/cross_check.py).
 
 use std::collections::HashSet;
 use std::io::Write;
@@ -66,8 +71,13 @@ fn check_model_description(xml: &str) -> Result<usize, String> {
     Ok(index)
 }
 
-fn run() -> Result<PathBuf, String> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf();
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// Builds the release cdylib (stripped: the release profile keeps no debug info) and returns it.
+fn build_binary() -> Result<Vec<u8>, String> {
+    let root = root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     eprintln!("fmu-build: building the release cdylib");
     let status = Command::new(&cargo)
@@ -78,46 +88,84 @@ fn run() -> Result<PathBuf, String> {
     if !status.success() {
         return Err("cargo build of the cdylib failed".into());
     }
-    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
-    let so = target.join("release").join("libgeardyn.so");
-    let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
+    let so = target_dir().join("release").join("libgeardyn.so");
+    std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))
+}
 
+fn target_dir() -> PathBuf {
+    std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root().join("target"))
+}
+
+/// Writes an FMU archive: the XML (checked first), the binary, the documentation and, for a case
+/// FMU, its start values as a resource.
+fn pack(path: &Path, xml: &str, binary: &[u8], start_values: Option<&str>) -> Result<usize, String> {
+    let n = check_model_description(xml)?;
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    let docs = geardyn::fmu::documentation();
+    let mut entries: Vec<(String, &[u8])> = vec![
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        ("binaries/linux64/GearDyn.so".into(), binary),
+        ("documentation/index.html".into(), docs.as_bytes()),
+    ];
+    if let Some(text) = start_values {
+        entries.push((format!("resources/{}", geardyn::fmi2::start_file::FILE), text.as_bytes()));
+    }
+    for (name, data) in entries {
+        zip.start_file(name, opts).map_err(|e| e.to_string())?;
+        zip.write_all(data).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(n)
+}
+
+fn run() -> Result<PathBuf, String> {
+    let binary = build_binary()?;
     let xml = geardyn::fmu::model_description();
-    let n = check_model_description(&xml)?;
-    let checked_in = root.join("modelDescription").join("modelDescription.xml");
+    let checked_in = root().join("modelDescription").join("modelDescription.xml");
     if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
         eprintln!(
             "fmu-build: warning: {} differs from the variable table; regenerate it with `cargo run -p fmu-build -- --write-model-description`",
             checked_in.display()
         );
     }
-
-    let out_dir = target.join("fmu");
+    let out_dir = target_dir().join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     let fmu_path = out_dir.join("GearDyn.fmu");
-    let file = std::fs::File::create(&fmu_path).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
-    let docs = geardyn::fmu::documentation();
-    let entries: [(&str, &[u8]); 3] = [
-        ("modelDescription.xml", xml.as_bytes()),
-        ("binaries/linux64/GearDyn.so", &binary),
-        ("documentation/index.html", docs.as_bytes()),
-    ];
-    for (name, data) in entries {
-        zip.start_file(name, opts).map_err(|e| e.to_string())?;
-        zip.write_all(data).map_err(|e| e.to_string())?;
-    }
-    zip.finish().map_err(|e| e.to_string())?;
+    let n = pack(&fmu_path, &xml, &binary, None)?;
     let set_b = out_dir.join("GearDyn_setB.json");
     std::fs::write(&set_b, geardyn::fmu::set_b_json()).map_err(|e| e.to_string())?;
-    eprintln!("fmu-build: {n} variables; wrote {} and {}", fmu_path.display(), set_b.display());
+    let size = std::fs::metadata(&fmu_path).map(|m| m.len()).unwrap_or(0);
+    eprintln!("fmu-build: {n} variables; wrote {} ({:.2} MB) and {}", fmu_path.display(), size as f64 * 1e-6, set_b.display());
     Ok(fmu_path)
+}
+
+/// A case FMU: the same binary with other start values (see the module comment).
+fn case_fmu(out: &Path, start_values: &Path) -> Result<PathBuf, String> {
+    use geardyn::fmi2::{start_file, CoSimulation};
+    use geardyn::fmu::GearDynFmu;
+    let text = std::fs::read_to_string(start_values).map_err(|e| format!("{}: {e}", start_values.display()))?;
+    let table = GearDynFmu::table();
+    let parsed = start_file::parse(table, &text, &|t| geardyn::fmi2::enum_items::<GearDynFmu>(t))?;
+    let pairs: Vec<(&str, geardyn::fmi2::Value)> = parsed.into_iter().map(|(i, v)| (table.vars[i].name, v)).collect();
+    let xml = geardyn::fmi2::model_description_with::<GearDynFmu>(&pairs)?;
+    // The very binary of GearDyn.fmu, so every case runs the code the main FMU ships.
+    let main = target_dir().join("fmu").join("GearDyn.fmu");
+    let archive = std::fs::File::open(&main).map_err(|e| format!("{}: {e} (run fmu-build first)", main.display()))?;
+    let mut zip = zip::ZipArchive::new(archive).map_err(|e| format!("{}: {e}", main.display()))?;
+    let mut binary = Vec::new();
+    std::io::Read::read_to_end(&mut zip.by_name("binaries/linux64/GearDyn.so").map_err(|e| e.to_string())?, &mut binary).map_err(|e| e.to_string())?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    }
+    pack(out, &xml, &binary, Some(&start_file::render(&pairs)))?;
+    Ok(out.to_path_buf())
 }
 
 fn main() {
     if std::env::args().any(|a| a == "--write-model-description") {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        let root = root();
         let xml = geardyn::fmu::model_description();
         if let Err(e) = check_model_description(&xml) {
             eprintln!("fmu-build: {e}");
@@ -127,7 +175,14 @@ fn main() {
         eprintln!("fmu-build: wrote modelDescription/modelDescription.xml");
         return;
     }
-    match run() {
+    let args: Vec<String> = std::env::args().collect();
+    let arg = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1)).map(PathBuf::from);
+    let result = match (arg("--case-fmu"), arg("--start-values")) {
+        (Some(out), Some(sv)) => case_fmu(&out, &sv),
+        (None, None) => run(),
+        _ => Err("--case-fmu OUT.fmu and --start-values FILE go together".into()),
+    };
+    match result {
         Ok(p) => println!("{}", p.display()),
         Err(e) => {
             eprintln!("fmu-build: {e}");
