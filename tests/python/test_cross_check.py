@@ -1,0 +1,153 @@
+"""The cross-check kit (scripts/cross_check.py): the vendor tree passes fmpy's validator, two
+independent importers pass against the references and agree bit for bit, the references equal
+the committed ones byte for byte, and the guards bite."""
+import filecmp
+import pathlib
+import shutil
+import sys
+import zipfile
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+import cross_check as xc  # noqa: E402
+
+CASES = ["SetA_Healthy", "SetA_F3", "SetB_F1", "SetB_SpeedRampTorqueStep", "SetA_Linear_F3"]
+
+
+@pytest.fixture(scope="module")
+def tree(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cross-check")
+    fmus, results, problems = xc.build_tree(out, quiet=True)
+    return out, fmus, results, problems
+
+
+def case_dir(out, case):
+    return out / "fmus" / "2.0" / "cs" / "linux64" / "GearDyn" / xc.version() / case
+
+
+def result_dirs(out, case):
+    return sorted(out.glob(f"results/2.0/cs/linux64/*/*/GearDyn/{xc.version()}/{case}"))
+
+
+def test_the_tree_passes_validate_vendor_repo(tree):
+    out, fmus, results, problems = tree
+    assert problems == []
+    assert (fmus, results) == (len(CASES), 2 * len(CASES))
+    for case in CASES:
+        d = case_dir(out, case)
+        for name in [f"{case}.fmu", f"{case}_ref.opt", f"{case}_ref.csv", "ReadMe.md", "LICENSE.txt"]:
+            assert (d / name).is_file(), name
+        assert (d / f"{case}.fmu").stat().st_size < 10e6 and (d / f"{case}_ref.csv").stat().st_size < 1e6
+    assert (case_dir(out, "SetB_SpeedRampTorqueStep") / "SetB_SpeedRampTorqueStep_in.csv").is_file()
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_both_importers_pass_and_agree_bit_for_bit(tree, case):
+    out = tree[0]
+    dirs = result_dirs(out, case)
+    assert [d.parts[-5] for d in dirs] == ["FMPy", "fmi-rs"]
+    ref = case_dir(out, case) / f"{case}_ref.csv"
+    for d in dirs:
+        assert (d / "passed").is_file(), (d / "failed").read_text() if (d / "failed").exists() else d
+        assert xc.validate(d / f"{case}_out.csv", ref) is None
+    fmpy_out, fmi_rs_out = (d / f"{case}_out.csv" for d in dirs)
+    assert xc.same_values(fmpy_out, fmi_rs_out), f"{case}: fmpy and fmi-rs differ"
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_references_equal_the_committed_ones_byte_for_byte(tree, case):
+    fresh = case_dir(tree[0], case) / f"{case}_ref.csv"
+    committed = xc.REFERENCE_DIR / f"{case}_ref.csv"
+    assert filecmp.cmp(fresh, committed, shallow=False), (
+        f"{case}: the current build no longer reproduces tests/reference/{case}_ref.csv. After an intended change "
+        "of behaviour, run `.venv/bin/python scripts/cross_check.py --update-references` and say why in the commit.")
+    # And the cross-check tolerance check, the guard a user on another machine or compiler runs.
+    assert xc.validate(fresh, committed) is None
+
+
+def test_the_guards_bite(tmp_path):
+    committed = xc.REFERENCE_DIR / "SetA_F3_ref.csv"
+    ref = xc.read_csv(committed)
+    names = list(ref.dtype.names)
+    cols = [ref[n].copy() for n in names]
+    # One value changed by 1e-9 relative: the byte-for-byte guard fails, the tolerance check does not.
+    nudged = [c.copy() for c in cols]
+    k = names.index("mesh.force")
+    nudged[k][800] *= 1 + 1e-9
+    a = tmp_path / "nudged.csv"
+    xc.write_csv(a, names, nudged)
+    assert not filecmp.cmp(a, committed, shallow=False)
+    assert xc.validate(a, committed) is None
+    # One whole signal scaled by 1.1: the tolerance check fails. (One changed sample alone would
+    # not: fmpy's check counts outliers.) Its band is 10 % of a signal's range widened over 21
+    # samples, so an oscillating acceleration scaled by 1.1 still passes it (README): there only
+    # the byte-for-byte guard bites.
+    scaled = [c.copy() for c in cols]
+    k = names.index("sa.rms")
+    scaled[k] = scaled[k] * 1.1
+    b = tmp_path / "scaled.csv"
+    xc.write_csv(b, names, scaled)
+    problem = xc.validate(b, committed)
+    assert problem is not None and "sa.rms" in problem, problem
+    loose = [c.copy() for c in cols]
+    k = names.index("vibration.acceleration_y")
+    loose[k] = loose[k] * 1.1
+    d = tmp_path / "loose.csv"
+    xc.write_csv(d, names, loose)
+    assert xc.validate(d, committed) is None and not filecmp.cmp(d, committed, shallow=False)
+    spiked = [c.copy() for c in cols]
+    spiked[k][800] *= 1.1
+    c = tmp_path / "spiked.csv"
+    xc.write_csv(c, names, spiked)
+    assert xc.validate(c, committed) is None
+
+
+def test_a_case_fmu_runs_with_its_own_defaults_and_reset_restores_them(tree, tmp_path):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    fmu = case_dir(tree[0], "SetA_F3") / "SetA_F3.fmu"
+    md = read_model_description(str(fmu))
+    start = {v.name: v.start for v in md.modelVariables}
+    assert float(start["fault.diameter"]) == 3e-3 and float(start["sa.settle_time"]) == 0.02
+    # The same binary as GearDyn.fmu, and the same GUID: start values are not part of it.
+    main = ROOT / "target" / "fmu" / "GearDyn.fmu"
+    with zipfile.ZipFile(fmu) as a, zipfile.ZipFile(main) as b:
+        assert a.read("binaries/linux64/GearDyn.so") == b.read("binaries/linux64/GearDyn.so")
+    assert md.guid == read_model_description(str(main)).guid
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)), modelIdentifier="GearDyn", instanceName="case")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    assert s.getReal([vr["fault.diameter"]]) == [3e-3]
+    s.setReal([vr["fault.diameter"]], [0.0])
+    s.reset()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    assert s.getReal([vr["fault.diameter"]]) == [3e-3]
+    s.freeInstance()
+    # The faulty case's reference shows the fault; the healthy one keeps alpha.
+    f3 = xc.read_csv(xc.REFERENCE_DIR / "SetA_F3_ref.csv")["fault.contact_angle"]
+    healthy = xc.read_csv(xc.REFERENCE_DIR / "SetA_Healthy_ref.csv")["fault.contact_angle"]
+    assert np.ptp(f3) > 0.1 and np.ptp(healthy) == 0.0
+
+
+def test_a_bad_start_value_file_is_refused_at_instantiation(tree, tmp_path):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from conftest import Log, callbacks
+
+    fmu = case_dir(tree[0], "SetA_F3") / "SetA_F3.fmu"
+    md = read_model_description(str(fmu))
+    unzipped = pathlib.Path(extract(str(fmu)))
+    (unzipped / "resources" / "start_values.txt").write_text("gear.grade = 0\n")
+    log = Log()
+    s = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier="GearDyn", instanceName="bad")
+    with pytest.raises(Exception):
+        s.instantiate(callbacks=callbacks(log))
+    assert "gear.grade = 0 is out of range" in log.text() and "start_values.txt line 1" in log.text(), log.text()
+    shutil.rmtree(unzipped, ignore_errors=True)
