@@ -7,6 +7,7 @@
 //!
 //! Run: cargo run --release --example convergence [-- STEP ...]   (default 1e-5 down to 1.25e-6)
 //! Environment: SEEDS=n; CONTACT=linear | nocorner; THREADS=n (default: available cores).
+use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
 
@@ -28,29 +29,9 @@ pub fn sa_moments(p: Parameters) -> (f64, f64) {
     (rms(&sa), kurtosis(&sa))
 }
 
-fn mean_std(x: &[f64]) -> (f64, f64) {
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() as f64 - 1.0).max(1.0);
-    (m, v.sqrt())
-}
-
 /// Runs every parameter set on `threads` threads; results in order.
 fn run_all(sets: Vec<Parameters>, threads: usize) -> Vec<(f64, f64)> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let out = std::sync::Mutex::new(vec![(0.0, 0.0); sets.len()]);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                if i >= sets.len() {
-                    break;
-                }
-                let r = sa_moments(sets[i].clone());
-                out.lock().unwrap()[i] = r;
-            });
-        }
-    });
-    out.into_inner().unwrap()
+    map_parallel(&sets, threads, |p| sa_moments(p.clone()))
 }
 
 fn main() {

@@ -130,3 +130,14 @@ fn online_average_equals_the_batch_average_of_the_same_samples() {
     let expect = (49.0 * 2.0 * PI * k as f64 / 512.0).sin() + 0.2 * (3.0 * 2.0 * PI * k as f64 / 512.0).cos();
     assert!((batch[k] - expect).abs() < 2e-3, "{} vs {expect}", batch[k]);
 }
+
+#[test]
+fn ensemble_mean_std_and_parallel_map_keep_order() {
+    use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
+    let (m, s) = mean_std(&[1.0, 2.0, 3.0, 4.0]);
+    assert_eq!(m, 2.5);
+    assert!((s - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
+    let items: Vec<u64> = (0..50).collect();
+    let out = map_parallel(&items, 4, |x| x * x);
+    assert_eq!(out, items.iter().map(|x| x * x).collect::<Vec<_>>());
+}

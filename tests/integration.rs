@@ -1,6 +1,7 @@
 //! docs/model.md §7: the fixed-step integrator converges (one smooth run; ensembles over seeds
 //! where impacts make single runs chaotic), agrees with an independent adaptive Runge–Kutta
 //! integrator, and splits any interval into internal steps.
+use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::model::system::*;
 use geardyn::model::{Inputs, Parameters, Simulation};
@@ -27,28 +28,10 @@ fn sa_moments(p: Parameters) -> (f64, f64) {
     (rms(&sa), kurtosis(&sa))
 }
 
-fn mean_std(x: &[f64]) -> (f64, f64) {
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() as f64 - 1.0);
-    (m, v.sqrt())
-}
-
 /// SA moments of many runs, on every core (each run is independent and deterministic).
 fn moments_parallel(sets: Vec<Parameters>) -> Vec<(f64, f64)> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let out = std::sync::Mutex::new(vec![(0.0, 0.0); sets.len()]);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(p) = sets.get(i) else { break };
-                let r = sa_moments(p.clone());
-                out.lock().unwrap()[i] = r;
-            });
-        }
-    });
-    out.into_inner().unwrap()
+    map_parallel(&sets, threads, |p| sa_moments(p.clone()))
 }
 
 /// docs/model.md §7 for runs with impacts: over 12 seeds, halving the default step changes the

@@ -4,6 +4,7 @@
 use std::f64::consts::PI;
 
 pub mod indicators;
+pub mod ensemble;
 pub mod online;
 
 pub use indicators::{indicators, Indicators};

@@ -1,50 +1,35 @@
 //! A function tabulated once on a uniform grid and interpolated linearly: the physics tables of
 //! docs/model.md §2–4 are built at initialisation so the step loop does only lookups.
 
+/// One function on a uniform grid: the one-column case of `UniformTableN`.
 #[derive(Clone, Debug)]
-pub struct UniformTable {
-    x0: f64,
-    inv_dx: f64,
-    values: Vec<f64>,
-}
+pub struct UniformTable(UniformTableN<1>);
 
 impl UniformTable {
     /// `n >= 2` samples of `f` from `x0` to `x1` inclusive.
     pub fn from_fn(x0: f64, x1: f64, n: usize, mut f: impl FnMut(f64) -> f64) -> Self {
         assert!(n >= 2 && x1 > x0);
         let dx = (x1 - x0) / (n - 1) as f64;
-        let values = (0..n).map(|i| f(x0 + dx * i as f64)).collect();
-        UniformTable { x0, inv_dx: 1.0 / dx, values }
+        let values = (0..n).map(|i| [f(x0 + dx * i as f64)]).collect();
+        UniformTable(UniformTableN { x0, inv_dx: 1.0 / dx, values })
     }
 
     pub fn from_values(x0: f64, x1: f64, values: Vec<f64>) -> Self {
-        assert!(values.len() >= 2 && x1 > x0);
-        UniformTable { x0, inv_dx: (values.len() - 1) as f64 / (x1 - x0), values }
+        UniformTable(UniformTableN::from_values(x0, x1, values.into_iter().map(|v| [v]).collect()))
     }
 
     /// Linear interpolation, clamped to the end values outside the range.
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        let t = (x - self.x0) * self.inv_dx;
-        let last = self.values.len() - 1;
-        if t <= 0.0 {
-            return self.values[0];
-        }
-        let i = t as usize;
-        if i >= last {
-            return self.values[last];
-        }
-        let f = t - i as f64;
-        let (a, b) = (self.values[i], self.values[i + 1]);
-        a + (b - a) * f
+        self.0.eval(x)[0]
     }
 
     pub fn values(&self) -> &[f64] {
-        &self.values
+        self.0.values.as_flattened()
     }
 
     pub fn x(&self, i: usize) -> f64 {
-        self.x0 + i as f64 / self.inv_dx
+        self.0.x0 + i as f64 / self.0.inv_dx
     }
 }
 
