@@ -68,11 +68,11 @@
   <DefaultExperiment startTime="0.0" stopTime="2.0" stepSize="4e-5"/>
   <ModelVariables>
     <!-- 1 -->
-    <ScalarVariable name="motor.speed" valueReference="1" description="motor (input shaft) speed, prescribed" causality="input" variability="continuous" initial="exact">
+    <ScalarVariable name="motor.speed" valueReference="1" description="motor (input shaft) speed, prescribed" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="rpm" min="-10000.0" max="10000.0" start="251.32741228718345"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="brake.torque" valueReference="2" description="brake load torque on the output shaft (positive opposes rotation)" causality="input" variability="continuous" initial="exact">
+    <ScalarVariable name="brake.torque" valueReference="2" description="brake load torque on the output shaft (positive opposes rotation)" causality="input" variability="continuous">
       <Real unit="N.m" min="-100000.0" max="100000.0" start="10.0"/>
     </ScalarVariable>
     <!-- 3 -->

@@ -87,8 +87,9 @@ impl CoSimulation for Panicky {
     fn snapshot(&self) -> Snap {
         Snap(self.y)
     }
-    fn restore(&mut self, s: &Snap) {
+    fn restore(&mut self, s: &Snap) -> Result<(), String> {
         self.y = s.0;
+        Ok(())
     }
 }
 

@@ -51,8 +51,11 @@ impl OnlineSynchronousAverage {
         }
         let first = self.first.unwrap();
         if let Some((a0, v0)) = self.prev {
-            if angle > a0 {
-                loop {
+            // One sample can pass at most the grid points between a0 and angle: a bound on the
+            // loop, so no state, however corrupt, makes it run longer than that.
+            let span = (angle - a0) / (2.0 * PI) * self.points as f64;
+            if angle > a0 && span.is_finite() && span < 1e9 {
+                for _ in 0..span as u64 + 2 {
                     let target = grid_angle(first, self.rev, self.point, self.points);
                     if target > angle {
                         break;
@@ -82,6 +85,25 @@ impl OnlineSynchronousAverage {
 
     pub fn revolutions(&self) -> usize {
         self.revolutions
+    }
+
+    pub fn points(&self) -> usize {
+        self.points
+    }
+
+    /// Whether a restored average is one this code could have built with `points` points.
+    pub fn check(&self, points: usize) -> Result<(), String> {
+        let finite = |x: &f64| x.is_finite();
+        if self.points != points || self.current.len() != points || self.sums.len() != points || self.point >= points {
+            return Err(format!("synchronous average of {} points in the state, {points} expected", self.points));
+        }
+        if !(self.current.iter().all(finite) && self.sums.iter().all(finite) && self.settle_time.is_finite()) {
+            return Err("synchronous average in the state is not finite".into());
+        }
+        if self.prev.is_some_and(|(a, v)| !(a.is_finite() && v.is_finite())) || self.revolutions > self.rev {
+            return Err("synchronous average in the state is inconsistent".into());
+        }
+        Ok(())
     }
 
     /// The average over the whole revolutions so far (None before the first).

@@ -47,6 +47,11 @@ pub struct Instance<M: CoSimulation> {
     stop_time: Option<f64>,
     /// Strings handed out by fmi2GetString stay valid until the next call.
     strings: Vec<CString>,
+    /// FMU states this instance handed out and the importer has not freed: the FMU owns them and
+    /// frees them with the instance.
+    states: Vec<usize>,
+    /// The settable values (parameters and inputs) the model's start was built from.
+    built_inputs: Option<Vec<Value>>,
 }
 
 /// The FMU state by value: the FMI state, every variable, the time and the model's snapshot.
@@ -63,6 +68,17 @@ pub struct Saved<S> {
 /// Serialized FMU state: magic, format version, GUID, then the postcard encoding of `Saved`.
 const MAGIC: &[u8; 8] = b"GDFMUST\0";
 const FORMAT_VERSION: u32 = 1;
+
+/// Parameters and inputs: everything the model's static start depends on.
+fn settable_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
+    M::table()
+        .vars
+        .iter()
+        .zip(&values.0)
+        .filter(|(v, _)| matches!(v.causality, Causality::Parameter | Causality::Input))
+        .map(|(_, x)| x.clone())
+        .collect()
+}
 
 fn parameter_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
     M::table()
@@ -108,6 +124,7 @@ impl<M: CoSimulation> Instance<M> {
             let model = M::build(&self.values)?;
             self.model = Some(model);
             self.built_from = Some(params);
+            self.built_inputs = Some(settable_values::<M>(&self.values));
         }
         if let Some(m) = &self.model {
             m.publish(&mut self.values);
@@ -200,6 +217,8 @@ pub unsafe fn instantiate<M: CoSimulation>(
             start_time: 0.0,
             stop_time: None,
             strings: Vec::new(),
+            states: Vec::new(),
+            built_inputs: None,
         };
         if name.is_empty() {
             inst.error("fmi2Instantiate: instanceName must be a non-empty string");
@@ -253,7 +272,12 @@ pub unsafe fn free_instance<M: CoSimulation>(c: fmi2Component) {
             inst.error("fmi2FreeInstance: illegal call sequence");
             return;
         }
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+        let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
+        for &p in &inst.states {
+            // SAFETY: states this instance allocated and the importer did not free.
+            drop(unsafe { Box::from_raw(p as *mut Saved<M::Snapshot>) });
+        }
+        drop(inst);
     })
 }
 
@@ -296,7 +320,12 @@ pub fn enter_initialization_mode<M: CoSimulation>(inst: &mut Instance<M>) -> fmi
 
 pub fn exit_initialization_mode<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
     // A bad parameter combination is reported here; the instance stays in initialization mode
-    // so the importer can correct the value and try again.
+    // so the importer can correct the value and try again. The start is built from the values
+    // current now: a model built earlier (for an output read) is rebuilt if any parameter or
+    // input has changed since.
+    if inst.built_inputs.as_ref() != Some(&settable_values::<M>(&inst.values)) {
+        inst.model = None;
+    }
     if let Err(e) = inst.ensure_model() {
         return inst.error(&format!("fmi2ExitInitializationMode: {e}"));
     }
@@ -314,6 +343,7 @@ pub fn reset<M: CoSimulation>(inst: &mut Instance<M>) -> fmi2Status {
     inst.values = inst.defaults.clone();
     inst.model = None;
     inst.built_from = None;
+    inst.built_inputs = None;
     inst.time = 0.0;
     inst.start_time = 0.0;
     inst.stop_time = None;
@@ -557,7 +587,9 @@ pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut f
     // SAFETY: `out` points to the importer's fmi2FMUstate slot.
     unsafe {
         if (*out).is_null() {
-            *out = Box::into_raw(Box::new(saved)) as *mut c_void;
+            let p = Box::into_raw(Box::new(saved));
+            inst.states.push(p as usize);
+            *out = p as *mut c_void;
         } else {
             // A state handed back for reuse is overwritten in place.
             *((*out) as *mut Saved<M::Snapshot>) = saved;
@@ -572,19 +604,46 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
     if s.is_null() {
         return inst.error("fmi2SetFMUstate: FMUstate is NULL");
     }
-    // SAFETY: a state this library allocated in fmi2GetFMUstate or fmi2DeSerializeFMUstate.
+    // SAFETY: a state this library allocated for this or another live instance of this FMU and
+    // not freed (masters may hand one instance's state to another).
     let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
-    let previous = inst.values.clone();
-    inst.values = saved.values.clone();
-    if let Some(snap) = &saved.model {
-        // Rebuilt only if the state's parameters differ from the current model's.
-        if let Err(e) = inst.ensure_model() {
-            inst.values = previous;
-            return inst.error(&format!("fmi2SetFMUstate: {e}"));
+    if let Err(e) = check_saved::<M>(&saved) {
+        return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+    }
+    match &saved.model {
+        // A state taken before the model existed restores exactly that: no model, so the next
+        // exit from initialisation builds the start from the restored values.
+        None => {
+            inst.model = None;
+            inst.built_from = None;
+            inst.built_inputs = None;
+            inst.values = saved.values.clone();
         }
-        if let Some(m) = inst.model.as_mut() {
-            m.restore(snap);
-            m.publish(&mut inst.values);
+        Some(snap) => {
+            // Reuse the model when the state's parameters are the current model's; else build one
+            // aside. Either way the snapshot is checked before anything changes.
+            let params = parameter_values::<M>(&saved.values);
+            let reuse = inst.model.is_some() && inst.built_from.as_ref() == Some(&params);
+            if reuse {
+                if let Err(e) = inst.model.as_mut().map_or(Ok(()), |m| m.restore(snap)) {
+                    return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+                }
+            } else {
+                let mut model = match M::build(&saved.values) {
+                    Ok(m) => m,
+                    Err(e) => return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored")),
+                };
+                if let Err(e) = model.restore(snap) {
+                    return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+                }
+                inst.model = Some(model);
+                inst.built_from = Some(params);
+            }
+            inst.built_inputs = Some(settable_values::<M>(&saved.values));
+            inst.values = saved.values.clone();
+            if let Some(m) = inst.model.as_ref() {
+                m.publish(&mut inst.values);
+            }
         }
     }
     inst.state = saved.state;
@@ -597,18 +656,30 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
 
 /// # Safety
 /// `s` is NULL or points to a slot holding NULL or a state of this model.
-pub unsafe fn free_fmu_state<M: CoSimulation>(_inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
     if s.is_null() {
         return OK;
     }
-    // SAFETY: a state this library allocated; the slot is cleared after freeing it.
+    // SAFETY: the importer's slot; a non-NULL entry is a state of this instance, freed once.
     unsafe {
         if !(*s).is_null() {
-            drop(Box::from_raw(*s as *mut Saved<M::Snapshot>));
+            let p = *s as usize;
+            let Some(k) = inst.states.iter().position(|&q| q == p) else {
+                return inst.error("fmi2FreeFMUstate: not a state of this instance (or freed already)");
+            };
+            inst.states.swap_remove(k);
+            drop(Box::from_raw(p as *mut Saved<M::Snapshot>));
             *s = std::ptr::null_mut();
         }
     }
     OK
+}
+
+/// Hands a deserialized state to the instance, which owns it from now on.
+pub fn adopt_state<M: CoSimulation>(inst: &mut Instance<M>, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
+    let p = Box::into_raw(Box::new(saved));
+    inst.states.push(p as usize);
+    p as fmi2FMUstate
 }
 
 /// # Safety
@@ -628,6 +699,38 @@ pub unsafe fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, Str
     Ok(bytes)
 }
 
+/// Every value of a state against its variable's type and declared range, and the FMI facts
+/// against themselves, before anything is restored.
+fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String> {
+    let table = M::table();
+    if saved.values.0.len() != table.vars.len() {
+        return Err(format!("the state holds {} values, the FMU has {} variables", saved.values.0.len(), table.vars.len()));
+    }
+    for (v, x) in table.vars.iter().zip(&saved.values.0) {
+        let num = match (v.ty, x) {
+            (VarType::Real, Value::Real(r)) => Some(*r),
+            (VarType::Integer | VarType::Enumeration(_), Value::Integer(i)) => Some(*i as f64),
+            (VarType::Boolean, Value::Boolean(_)) | (VarType::String, Value::String(_)) => None,
+            _ => return Err(format!("{} has the wrong type in the state", v.name)),
+        };
+        if let Some(x) = num {
+            if matches!(v.causality, Causality::Parameter | Causality::Input)
+                && (!x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m))
+            {
+                return Err(format!("{} = {x:?} in the state is out of range: allowed {}", v.name, v.range_text()));
+            }
+            if !x.is_finite() {
+                return Err(format!("{} = {x:?} in the state is not finite", v.name));
+            }
+        }
+    }
+    let finite = saved.time.is_finite() && saved.start_time.is_finite() && saved.stop_time.is_none_or(|t| t.is_finite());
+    if !finite || saved.time < saved.start_time || saved.stop_time.is_some_and(|t| t < saved.start_time) {
+        return Err(format!("times in the state are inconsistent (start {}, time {}, stop {:?})", saved.start_time, saved.time, saved.stop_time));
+    }
+    Ok(())
+}
+
 pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, String> {
     let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or("not a serialized GearDyn FMU state (bad magic)")?;
     let (ver, rest) = rest.split_at_checked(4).ok_or("truncated FMU state")?;
@@ -641,7 +744,12 @@ pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, 
     if guid != super::guid::<M>().as_bytes() {
         return Err("FMU state was saved by an FMU with another interface (GUID differs)".into());
     }
-    postcard::from_bytes(rest).map_err(|e| format!("corrupt FMU state: {e}"))
+    let (saved, junk): (Saved<M::Snapshot>, &[u8]) = postcard::take_from_bytes(rest).map_err(|e| format!("corrupt FMU state: {e}"))?;
+    if !junk.is_empty() {
+        return Err(format!("corrupt FMU state: {} bytes after its end", junk.len()));
+    }
+    check_saved::<M>(&saved)?;
+    Ok(saved)
 }
 
 pub fn get_real_status<M: CoSimulation>(inst: &mut Instance<M>, kind: fmi2StatusKind, out: &mut f64) -> fmi2Status {
@@ -656,7 +764,11 @@ pub fn get_real_status<M: CoSimulation>(inst: &mut Instance<M>, kind: fmi2Status
 
 pub fn get_status_kind<M: CoSimulation>(inst: &mut Instance<M>, func: &str, kind: fmi2StatusKind) -> Result<bool, fmi2Status> {
     match kind {
-        k if k == fmi2StatusKind_fmi2DoStepStatus => Ok(true),
+        k if k == fmi2StatusKind_fmi2DoStepStatus => {
+            // Defined only while an asynchronous fmi2DoStep is pending; this FMU never returns fmi2Pending.
+            inst.log(DISCARD, "logStatusDiscard", &format!("{func}: fmi2DoStepStatus: no fmi2DoStep is pending"));
+            Err(DISCARD)
+        }
         k if k == fmi2StatusKind_fmi2Terminated => Ok(false),
         _ => {
             inst.log(DISCARD, "logStatusDiscard", &format!("{func}: status kind {kind} is not provided"));
@@ -701,8 +813,9 @@ impl<M: CoSimulation> Instance<M> {
     pub fn null_argument(&self, func: &str) -> fmi2Status {
         self.error(&format!("{func}: NULL array with a non-zero count"))
     }
-    pub fn store_deserialized(&self, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
-        Box::into_raw(Box::new(saved)) as fmi2FMUstate
+    /// A deserialized state becomes one of this instance's states (freed with it at the latest).
+    pub fn store_deserialized(&mut self, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
+        adopt_state(self, saved)
     }
     pub fn report(&self, func: &str, e: &str) -> fmi2Status {
         self.error(&format!("{func}: {e}"))

@@ -109,7 +109,10 @@ pub trait CoSimulation: Sized + 'static {
     /// Advance by h > 0 with the inputs in `values`.
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), String>;
     fn snapshot(&self) -> Self::Snapshot;
-    fn restore(&mut self, s: &Self::Snapshot);
+    /// Restore a snapshot; refuse (changing nothing) one this model could not have produced:
+    /// non-finite or non-physical dynamic state, inconsistent sizes. A snapshot may come from
+    /// bytes an importer hands back, corrupt or crafted.
+    fn restore(&mut self, s: &Self::Snapshot) -> Result<(), String>;
 }
 
 /// modelDescription.xml of a model.

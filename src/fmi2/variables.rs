@@ -56,11 +56,13 @@ pub struct Variable {
 }
 
 impl Variable {
-    /// `initial` attribute (FMI 2.0 table of allowed combinations).
-    pub fn initial(&self) -> &'static str {
+    /// `initial` attribute (FMI 2.0 §2.2.7 table of allowed combinations): none for inputs,
+    /// which must not carry one.
+    pub fn initial(&self) -> Option<&'static str> {
         match self.causality {
-            Causality::Parameter | Causality::Input => "exact",
-            Causality::CalculatedParameter | Causality::Output => "calculated",
+            Causality::Parameter => Some("exact"),
+            Causality::Input => None,
+            Causality::CalculatedParameter | Causality::Output => Some("calculated"),
         }
     }
 
@@ -214,11 +216,11 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
         let _ = writeln!(w, "    <!-- {} -->", i + 1);
         let _ = writeln!(
             w,
-            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{caus}" variability="{var}" initial="{}">"#,
+            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{caus}" variability="{var}"{}>"#,
             esc(v.name),
             v.vr,
             esc(v.description),
-            v.initial()
+            v.initial().map(|i| format!(r#" initial="{i}""#)).unwrap_or_default()
         );
         let mut attrs = String::new();
         if let VarType::Enumeration(t) = v.ty {

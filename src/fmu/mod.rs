@@ -165,10 +165,20 @@ impl CoSimulation for GearDynFmu {
         Snapshot { sim: self.sim.state().clone(), sa: self.sa.clone(), indicators: self.indicators }
     }
 
-    fn restore(&mut self, s: &Snapshot) {
+    fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        // A state from bytes may be corrupt or crafted: check it all before changing anything.
+        self.sim.check_state(&s.sim)?;
+        s.sa.check(self.sa.points())?;
+        let i = &s.indicators;
+        for (name, x) in [("sa.rms", i.rms), ("sa.kurtosis", i.kurtosis), ("sa.crest_factor", i.crest_factor), ("sa.fm4", i.fm4)] {
+            if !x.is_finite() {
+                return Err(format!("{name} = {x} in the state is not finite"));
+            }
+        }
         self.sim.set_state(s.sim.clone());
         self.sa = s.sa.clone();
         self.indicators = s.indicators;
+        Ok(())
     }
 }
 

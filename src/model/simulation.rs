@@ -358,6 +358,32 @@ impl Simulation {
     pub fn time(&self) -> f64 {
         self.state.time
     }
+    /// Whether a state could belong to this simulation: finite, the mesh position inside its
+    /// base pitch, and the bodies within a physical bound of their rigid motion (10 mm, 1 rad,
+    /// 1e4 m/s or rad/s; far beyond any deflection the model makes). For states from bytes.
+    pub fn check_state(&self, s: &State) -> Result<(), String> {
+        let na = self.modes.len();
+        let nums = [s.time, s.motor_angle, s.mesh_travel, s.inputs.motor_speed, s.inputs.brake_torque, s.fault_angle, s.fault_error];
+        let arrays = s.eta.iter().chain(&s.eta_dot).chain(&s.mesh_modal).chain(&s.solution.y).chain(&s.solution.p);
+        if !nums.iter().chain(arrays).all(|x| x.is_finite()) {
+            return Err("the model state holds a non-finite number".into());
+        }
+        if !(s.mesh_travel >= 0.0 && s.mesh_travel < self.geo.base_pitch) {
+            return Err(format!("mesh travel {} m in the state lies outside the base pitch", s.mesh_travel));
+        }
+        if s.eta[na..].iter().chain(&s.eta_dot[na..]).any(|&x| x != 0.0) {
+            return Err("the state moves modes that no force reaches".into());
+        }
+        for d in 0..NDOF {
+            let (q, v) = (self.dof(d, &s.eta), self.dof(d, &s.eta_dot));
+            let bound = if matches!(d, PINION_ROT | GEAR_ROT | BRAKE_ROT | PINION_TILT_X | PINION_TILT_Y | GEAR_TILT_X | GEAR_TILT_Y) { 1.0 } else { 0.01 };
+            if q.abs() > bound || v.abs() > 1e4 {
+                return Err(format!("degree of freedom {d} in the state is at {q:e} (velocity {v:e}), beyond the physical bound {bound}"));
+            }
+        }
+        Ok(())
+    }
+
     /// Restore a snapshot taken from this simulation (same parameters).
     pub fn set_state(&mut self, s: State) {
         *self.pos = self.mesh_at(s.mesh_index, s.mesh_travel);
