@@ -189,3 +189,29 @@ fn restoring_a_state_rebuilds_the_model_only_when_its_parameters_differ() {
         imp::free_instance::<Panicky>(d);
     }
 }
+
+#[test]
+fn a_caught_panic_is_logged_with_its_place_and_printed_nowhere() {
+    // Run in a child process (this test binary again), so that its stderr can be read: with
+    // RUST_BACKTRACE set, an unsilenced panic would print a message and a backtrace there.
+    if std::env::var("GEARDYN_PANIC_CHILD").is_ok() {
+        let c = instantiate();
+        initialise(c);
+        assert_eq!(call(c, F::Set, |i| imp::set_real(i, &[1], &[5.0])), OK);
+        assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), ERROR);
+        let log = logged();
+        assert!(log.contains("caught panic: panicked at") && log.contains("fmi_layer.rs") && log.contains("index out of bounds"), "{log}");
+        println!("CHILD-OK");
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new(exe)
+        .args(["--exact", "a_caught_panic_is_logged_with_its_place_and_printed_nowhere", "--nocapture", "--test-threads=1"])
+        .env("GEARDYN_PANIC_CHILD", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success() && stdout.contains("CHILD-OK"), "child failed:\n{stdout}\n{stderr}");
+    assert!(!stderr.contains("panicked at") && !stderr.contains("stack backtrace"), "the panic reached stderr:\n{stderr}");
+}

@@ -8,7 +8,6 @@
 //! - a panic never crosses the C boundary: it is caught, logged, and returned as fmi2Error.
 
 use std::ffi::{c_char, c_void, CStr, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
 use serde::{Deserialize, Serialize};
@@ -151,14 +150,9 @@ pub unsafe fn with_instance<M: CoSimulation>(
     if !function.is_allowed_in(inst.state) {
         return inst.error(&format!("{name}: illegal call sequence: not allowed in state {:?}", inst.state));
     }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
+    match super::panic::catch(|| f(&mut *inst)) {
         Ok(s) => s,
-        Err(payload) => {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
+        Err(what) => {
             inst.state = State::Error;
             inst.error(&format!("{name}: internal error (caught panic: {what}); reset or free the instance"))
         }
@@ -167,7 +161,7 @@ pub unsafe fn with_instance<M: CoSimulation>(
 
 /// Catch panics of functions without an instance.
 pub fn guarded<T>(fallback: T, f: impl FnOnce() -> T) -> T {
-    catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+    super::panic::catch(f).unwrap_or(fallback)
 }
 
 unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {

@@ -6,6 +6,7 @@ pub mod exports;
 /// The FMI 2.0 C types (fmi-sys bindings of the official headers).
 pub use fmi_sys::fmi2 as sys;
 pub mod instance;
+pub mod panic;
 pub mod start_file;
 pub mod state_machine;
 pub mod variables;
