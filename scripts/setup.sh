@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what GearDyn needs and builds the FMU. Idempotent: a second run only rebuilds.
-#   - libclang-dev (fmi-sys generates the FMI 2.0 bindings with bindgen)
+#   - libclang-dev (fmi-sys generates the FMI 2.0 bindings with bindgen), valgrind (C harness)
 #   - .venv: Python with the pinned packages of requirements.txt
 #   - target/fmu/GearDyn.fmu (cargo run --release -p fmu-build)
 set -euo pipefail
@@ -8,11 +8,17 @@ cd "$(dirname "$0")/.."
 
 command -v cargo >/dev/null || { echo "setup: cargo not found: install Rust (rustup) first" >&2; exit 1; }
 
-if ! dpkg -s libclang-dev >/dev/null 2>&1; then
-    echo "setup: installing libclang-dev"
+# libclang-dev: fmi-sys generates the FMI 2.0 bindings with bindgen; valgrind: the C harness's
+# memcheck (tests/python/test_c_harness.py).
+missing=""
+for pkg in libclang-dev valgrind; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || missing="$missing $pkg"
+done
+if [ -n "$missing" ]; then
+    echo "setup: installing$missing"
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
     $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libclang-dev >/dev/null
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing >/dev/null
 fi
 
 PY=${PYTHON:-python3}

@@ -16,6 +16,20 @@ macro_rules! export_fmi2 {
 
             type M = $model;
 
+            /// Runs when the library is unloaded (dlclose) or the process ends: frees the
+            /// model's globals and the panic hook, so reloading the FMU does not leak.
+            extern "C" fn unload_globals() {
+                $crate::fmi2::instance::guarded((), || {
+                    // SAFETY: the library is going away; no FMI call runs or follows.
+                    unsafe { <M as $crate::fmi2::CoSimulation>::unload() };
+                    $crate::fmi2::panic::uninstall();
+                })
+            }
+
+            #[used]
+            #[unsafe(link_section = ".fini_array")]
+            static UNLOAD_GLOBALS: extern "C" fn() = unload_globals;
+
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
                 c"default".as_ptr()

@@ -5,6 +5,7 @@
 pub mod exports;
 /// The FMI 2.0 C types (fmi-sys bindings of the official headers).
 pub use fmi_sys::fmi2 as sys;
+pub mod global;
 pub mod instance;
 pub mod panic;
 pub mod start_file;
@@ -30,15 +31,34 @@ pub struct VariableTable {
     pub vars: &'static [Variable],
     by_vr: HashMap<u32, usize>,
     by_name: HashMap<&'static str, usize>,
+    /// Rows this table owns (built at run time): freed when the table is dropped at unload.
+    owned: Option<*mut [Variable]>,
 }
+
+// SAFETY: `owned` only records the allocation behind `vars` for Drop; the rows are never
+// mutated through it, so sharing the table across threads is as safe as sharing `vars`.
+unsafe impl Send for VariableTable {}
+unsafe impl Sync for VariableTable {}
 
 impl VariableTable {
     pub fn new(vars: &'static [Variable]) -> Self {
         let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
         let by_name = vars.iter().enumerate().map(|(i, v)| (v.name, i)).collect();
-        VariableTable { vars, by_vr, by_name }
+        VariableTable { vars, by_vr, by_name, owned: None }
+    }
+
+    /// A table of rows built at run time; they live as long as the table (a `Global`, freed at
+    /// unload).
+    pub fn owning(rows: Vec<Variable>) -> Self {
+        let raw = Box::into_raw(rows.into_boxed_slice());
+        // SAFETY: the rows stay allocated until Drop, and the table lives in a Global that is
+        // freed only when the library unloads, after which nothing uses `vars`.
+        let mut t = Self::new(unsafe { &*raw });
+        t.owned = Some(raw);
+        t
     }
     pub fn index_of_vr(&self, vr: u32) -> Option<usize> {
+        // (lookups by value reference)
         self.by_vr.get(&vr).copied()
     }
     /// Index by name, None when no variable has it.
@@ -65,6 +85,15 @@ impl VariableTable {
                 })
                 .collect(),
         )
+    }
+}
+
+impl Drop for VariableTable {
+    fn drop(&mut self) {
+        if let Some(raw) = self.owned.take() {
+            // SAFETY: the allocation from `owning`, freed once; the table and so `vars` go with it.
+            drop(unsafe { Box::from_raw(raw) });
+        }
     }
 }
 
@@ -114,6 +143,11 @@ pub trait CoSimulation: Sized + 'static {
     /// non-finite or non-physical dynamic state, inconsistent sizes. A snapshot may come from
     /// bytes an importer hands back, corrupt or crafted.
     fn restore(&mut self, s: &Self::Snapshot) -> Result<(), String>;
+    /// Free the model's lazily built globals: called once, when the library is unloaded.
+    ///
+    /// # Safety
+    /// Nothing may use the model's tables afterwards.
+    unsafe fn unload() {}
 }
 
 /// modelDescription.xml of a model.

@@ -39,3 +39,9 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, String> {
         })
     })
 }
+
+/// Remove the hook (at unload): the previous hook is not restored, std's default takes over,
+/// and the boxed hook is freed.
+pub fn uninstall() {
+    drop(std::panic::take_hook());
+}

@@ -3,11 +3,11 @@
 
 pub mod variables;
 
-use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::{indicators, Indicators, OnlineSynchronousAverage};
+use crate::fmi2::global::Global;
 use crate::fmi2::{CoSimulation, ModelInfo, Value, Values, VariableTable};
 use crate::model::{ContactModel, Inputs, ParameterError, Parameters, Simulation, State};
 use variables::{ParamKind, ReadKind};
@@ -37,9 +37,11 @@ struct Indices {
     sa_points: usize,
 }
 
+static TABLE: Global<VariableTable> = Global::new();
+static INDICES: Global<Indices> = Global::new();
+
 fn indices() -> &'static Indices {
-    static I: OnceLock<Indices> = OnceLock::new();
-    I.get_or_init(|| {
+    INDICES.get_or_init(|| {
         let t = GearDynFmu::table();
         Indices {
             params: variables::parameters().into_iter().map(|p| (t.index(p.name), p)).collect(),
@@ -122,8 +124,7 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn table() -> &'static VariableTable {
-        static T: OnceLock<VariableTable> = OnceLock::new();
-        T.get_or_init(|| VariableTable::new(Box::leak(variables::rows().into_boxed_slice())))
+        TABLE.get_or_init(|| VariableTable::owning(variables::rows()))
     }
 
     fn build(values: &Values) -> Result<Self, String> {
@@ -163,6 +164,14 @@ impl CoSimulation for GearDynFmu {
 
     fn snapshot(&self) -> Snapshot {
         Snapshot { sim: self.sim.state().clone(), sa: self.sa.clone(), indicators: self.indicators }
+    }
+
+    unsafe fn unload() {
+        // SAFETY: called once at unload (the caller's contract); nothing uses the tables after.
+        unsafe {
+            INDICES.free();
+            TABLE.free();
+        }
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<(), String> {

@@ -1,0 +1,50 @@
+"""GearDyn's shared library as a C importer loads it (tests/c/harness.c): a full life cycle
+under valgrind's memcheck, reload cycles, and threads against a serial run."""
+import pathlib
+import re
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+LIB = ROOT / "target" / "release" / "libgeardyn.so"
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory):
+    gcc = shutil.which("gcc") or shutil.which("cc")
+    if gcc is None:
+        pytest.skip("no C compiler")
+    exe = tmp_path_factory.mktemp("c") / "harness"
+    subprocess.run([gcc, "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(exe), str(ROOT / "tests" / "c" / "harness.c"), "-ldl", "-lpthread"], check=True)
+    guid = re.search(r'guid="([^"]+)"', (ROOT / "modelDescription" / "modelDescription.xml").read_text()).group(1)
+    return [str(exe), str(LIB), guid]
+
+
+def run(cmd, timeout=600):
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    assert out.returncode == 0, out.stdout + out.stderr
+    return out.stdout + out.stderr
+
+
+def test_threads_give_what_a_serial_run_gives_bit_for_bit(harness):
+    assert "bit-identical to serial" in run(harness + ["threads", "8"])
+
+
+def test_reload_cycles_do_not_grow_the_resident_set(harness):
+    text = run(harness + ["reload", "100"])
+    grown = int(re.search(r"grew by (-?\d+) KiB", text).group(1))
+    print(text)
+    assert grown < 100, text  # was about 2.4 MB: every dlopen/dlclose leaked 29 KB of tables
+
+
+@pytest.mark.parametrize("mode", [["lifecycle"], ["reload", "3"], ["threads", "2"]])
+def test_valgrind_memcheck_finds_no_leak_and_no_error(harness, mode):
+    valgrind = shutil.which("valgrind")
+    if valgrind is None:
+        pytest.skip("valgrind is not installed (scripts/setup.sh installs it)")
+    text = run([valgrind, "--leak-check=full", "--error-exitcode=9"] + harness + mode, timeout=900)
+    summary = {k: int(v.replace(",", "")) for k, v in re.findall(r"(definitely lost|indirectly lost): ([\d,]+) bytes", text)}
+    errors = int(re.search(r"ERROR SUMMARY: (\d+) errors", text).group(1))
+    assert errors == 0 and summary.get("definitely lost", 0) == 0 and summary.get("indirectly lost", 0) == 0, text[-3000:]
