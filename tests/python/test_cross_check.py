@@ -151,3 +151,14 @@ def test_a_bad_start_value_file_is_refused_at_instantiation(tree, tmp_path):
         s.instantiate(callbacks=callbacks(log))
     assert "gear.grade = 0 is out of range" in log.text() and "start_values.txt line 1" in log.text(), log.text()
     shutil.rmtree(unzipped, ignore_errors=True)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_fmutool_finds_no_error_in_a_case_fmu(tree, case):
+    import subprocess
+
+    tool = pathlib.Path(sys.executable).parent / "fmutool"
+    fmu = case_dir(tree[0], case) / f"{case}.fmu"
+    out = subprocess.run([str(tool), "-input", str(fmu), "-check"], capture_output=True, text=True, timeout=300)
+    text = out.stdout + out.stderr
+    assert "No semantic error" in text and "compliant with FMI-2.0" in text, text
