@@ -148,8 +148,9 @@ interpolation, the value after the event where two rows share a time), and compa
 """
 
 LICENSE = """GearDyn is licensed under either of the MIT license or the Apache License, Version 2.0, at your
-option (SPDX: MIT OR Apache-2.0). The test FMUs and reference results of this tree may be
-redistributed under the same terms.
+option (SPDX: MIT OR Apache-2.0; the texts are LICENSE-MIT and LICENSE-APACHE of the GearDyn
+repository). The test FMUs and reference results of this tree may be redistributed under the
+same terms.
 """
 
 
