@@ -4,6 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
+# Style: rustfmt.toml's formatting (applied once; keep it so).
+cargo fmt --all -- --check
 # --include-ignored: the tests that need the packed FMU and the Python environment, built above.
 cargo test --release --workspace --all-targets -- --include-ignored
 .venv/bin/python -m pytest -q tests/python

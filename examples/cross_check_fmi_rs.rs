@@ -98,7 +98,8 @@ fn run(case_dir: &Path, out: &Path) -> Result<usize, String> {
         Some(s) => s.names.iter().map(|n| vr_of(n)).collect::<Result<_, _>>()?,
         None => vec![],
     };
-    let integer: Vec<bool> = reference.names.iter().map(|n| !matches!(table.vars[table.lookup(n).unwrap()].ty, geardyn::fmi2::VarType::Real)).collect();
+    let integer: Vec<bool> =
+        reference.names.iter().map(|n| !matches!(table.vars[table.lookup(n).unwrap()].ty, geardyn::fmi2::VarType::Real)).collect();
 
     let mut cs = imp.instantiate_cs("fmi-rs", false, false).map_err(|e| format!("instantiate: {e}"))?;
     let apply = |cs: &mut fmi::fmi2::instance::InstanceCS, time: f64| -> Result<(), String> {

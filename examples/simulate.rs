@@ -24,7 +24,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if o.gear_angle - start > 2.0 * PI {
                 break;
             }
-            writeln!(f, "{},{},{},{},{},{}", o.time, o.gear_angle, o.vibration_acceleration[1], o.mesh_contact_angle, o.mesh_force, o.fault_displacement_error)?;
+            writeln!(
+                f,
+                "{},{},{},{},{},{}",
+                o.time, o.gear_angle, o.vibration_acceleration[1], o.mesh_contact_angle, o.mesh_force, o.fault_displacement_error
+            )?;
         }
         println!("wrote {}", path.display());
     }

@@ -254,7 +254,12 @@ fn corner_contact_bounds_the_free_flight_in_the_cut() {
     for d in [3.0e-3, 3.5e-3, 4.0e-3] {
         let (on, bound) = free_flight(d, true, 0);
         let (off, _) = free_flight(d, false, 0);
-        println!("d = {d}: largest TE in the cut {:.2} um with corner contact (bound {:?} um), {:.2} um without", on * 1e6, bound.map(|b| b * 1e6), off * 1e6);
+        println!(
+            "d = {d}: largest TE in the cut {:.2} um with corner contact (bound {:?} um), {:.2} um without",
+            on * 1e6,
+            bound.map(|b| b * 1e6),
+            off * 1e6
+        );
         assert!(on < off, "d = {d}: corner contact must shorten the flight: {on} vs {off}");
         let bound = bound.expect("a pair waits before A while the cut passes");
         assert!(on <= bound + 1e-9, "d = {d}: TE {on} m beyond the next pair's closing approach {bound} m");

@@ -52,7 +52,9 @@ fn gaussian_noise_has_kurtosis_three() {
 #[test]
 fn difference_signal_removes_shaft_orders_mesh_harmonics_and_two_sidebands() {
     let m = 49;
-    let regular_part = wave(|t| 2.0 * t.sin() + 0.5 * (7.0 * t).cos() + (49.0 * t).sin() + 0.3 * (98.0 * t).cos() + 0.2 * (50.0 * t).sin() + 0.1 * (47.0 * t).sin());
+    let regular_part = wave(|t| {
+        2.0 * t.sin() + 0.5 * (7.0 * t).cos() + (49.0 * t).sin() + 0.3 * (98.0 * t).cos() + 0.2 * (50.0 * t).sin() + 0.1 * (47.0 * t).sin()
+    });
     let d = difference(&regular_part, m);
     assert!(rms(&d) < 1e-12, "all of it is removed: {}", rms(&d));
     // Order 20 is neither: it stays untouched.

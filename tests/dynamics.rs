@@ -109,7 +109,15 @@ fn no_nan_or_infinity_under_extreme_valid_inputs() {
         ("zero load", vec![Inputs { motor_speed: w, brake_torque: 0.0 }]),
         ("10x load", vec![Inputs { motor_speed: w, brake_torque: 100.0 }]),
         ("reversed torque", vec![Inputs { motor_speed: w, brake_torque: -10.0 }]),
-        ("speed steps", vec![Inputs { motor_speed: w, brake_torque: 10.0 }, Inputs { motor_speed: 2.0 * w, brake_torque: 10.0 }, Inputs { motor_speed: 0.0, brake_torque: 10.0 }, Inputs { motor_speed: -w, brake_torque: 10.0 }]),
+        (
+            "speed steps",
+            vec![
+                Inputs { motor_speed: w, brake_torque: 10.0 },
+                Inputs { motor_speed: 2.0 * w, brake_torque: 10.0 },
+                Inputs { motor_speed: 0.0, brake_torque: 10.0 },
+                Inputs { motor_speed: -w, brake_torque: 10.0 },
+            ],
+        ),
     ];
     for model in [ContactModel::Unilateral, ContactModel::Linear] {
         for d in [0.0, 4e-3] {
@@ -121,7 +129,16 @@ fn no_nan_or_infinity_under_extreme_valid_inputs() {
                     for _ in 0..1500 {
                         sim.advance(4e-5, *inp).unwrap_or_else(|e| panic!("{name} {model:?} d={d}: {e}"));
                         let o = sim.outputs();
-                        let v = [o.mesh_force, o.mesh_contact_angle, o.vibration_acceleration[0], o.vibration_acceleration[1], o.gear_speed, o.motor_torque, o.mesh_transmission_error, o.gear_bearing_force[1]];
+                        let v = [
+                            o.mesh_force,
+                            o.mesh_contact_angle,
+                            o.vibration_acceleration[0],
+                            o.vibration_acceleration[1],
+                            o.gear_speed,
+                            o.motor_torque,
+                            o.mesh_transmission_error,
+                            o.gear_bearing_force[1],
+                        ];
                         assert!(v.iter().all(|x| x.is_finite()), "{name} {model:?} d={d}: {o:?}");
                     }
                 }

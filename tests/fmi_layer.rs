@@ -54,9 +54,45 @@ static INFO: ModelInfo = ModelInfo {
 };
 
 static VARS: [Variable; 3] = [
-    Variable { name: "u", vr: 1, ty: VarType::Real, causality: Causality::Input, variability: Variability::Continuous, start: Start::Real(0.0), unit: None, display_unit: None, min: None, max: None, description: "" },
-    Variable { name: "k", vr: 3, ty: VarType::Real, causality: Causality::Parameter, variability: Variability::Fixed, start: Start::Real(1.0), unit: None, display_unit: None, min: None, max: None, description: "" },
-    Variable { name: "y", vr: 2, ty: VarType::Real, causality: Causality::Output, variability: Variability::Continuous, start: Start::None, unit: None, display_unit: None, min: None, max: None, description: "" },
+    Variable {
+        name: "u",
+        vr: 1,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        start: Start::Real(0.0),
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "",
+    },
+    Variable {
+        name: "k",
+        vr: 3,
+        ty: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: Start::Real(1.0),
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "",
+    },
+    Variable {
+        name: "y",
+        vr: 2,
+        ty: VarType::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        start: Start::None,
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "",
+    },
 ];
 
 impl CoSimulation for Panicky {

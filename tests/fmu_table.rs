@@ -30,9 +30,26 @@ fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
     assert_eq!(names.len(), vars.len());
     assert_eq!(vrs.len(), vars.len());
     // A sample of docs/model.md §8, one per group.
-    for n in ["motor.speed", "brake.torque", "pinion.teeth", "gear.bore_radius", "pinion.tilt_stiffness", "mesh.contact_model",
-        "profile_errors", "fault.depth_ratio", "seed", "solver.step", "mesh.frequency", "gear.Err", "vibration.acceleration_z",
-        "mesh.pairs_in_contact", "mesh.in_contact", "motor.torque", "brake.speed", "fault.displacement_error"] {
+    for n in [
+        "motor.speed",
+        "brake.torque",
+        "pinion.teeth",
+        "gear.bore_radius",
+        "pinion.tilt_stiffness",
+        "mesh.contact_model",
+        "profile_errors",
+        "fault.depth_ratio",
+        "seed",
+        "solver.step",
+        "mesh.frequency",
+        "gear.Err",
+        "vibration.acceleration_z",
+        "mesh.pairs_in_contact",
+        "mesh.in_contact",
+        "motor.torque",
+        "brake.speed",
+        "fault.displacement_error",
+    ] {
         assert!(names.contains(n), "{n} missing");
     }
     // docs/model.md §8: 2 inputs; 12 + 14 + 11 + 6 parameters (with roughness_spline); 9
@@ -166,7 +183,12 @@ fn contact_models_come_from_one_table_and_unknown_values_are_refused() {
 fn start_value_files_are_read_as_set_calls_would_check_them() {
     use geardyn::fmi2::start_file::{parse, uri_to_path};
     let enum_items = |t: &str| geardyn::fmi2::enum_items::<GearDynFmu>(t);
-    let ok = parse(table(), "# a case\nfault.diameter = 0.003\nmesh.contact_model = 2\nmesh.corner_contact = false\n\nseed = 7 # trailing\n", &enum_items).unwrap();
+    let ok = parse(
+        table(),
+        "# a case\nfault.diameter = 0.003\nmesh.contact_model = 2\nmesh.corner_contact = false\n\nseed = 7 # trailing\n",
+        &enum_items,
+    )
+    .unwrap();
     let names: Vec<&str> = ok.iter().map(|(i, _)| table().vars[*i].name).collect();
     assert_eq!(names, ["fault.diameter", "mesh.contact_model", "mesh.corner_contact", "seed"]);
     assert_eq!(ok[0].1, Value::Real(0.003));

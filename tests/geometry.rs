@@ -16,8 +16,8 @@ fn contact_ratio_matches_the_textbook_formula() {
     let (m, al) = (p.module, p.pressure_angle);
     let r = |z: f64| (m * z / 2.0 + m, m * z / 2.0 * al.cos());
     let ((ra1, rb1), (ra2, rb2)) = (r(17.0), r(49.0));
-    let eps = ((ra1 * ra1 - rb1 * rb1).sqrt() + (ra2 * ra2 - rb2 * rb2).sqrt() - m * 33.0 * al.sin())
-        / (std::f64::consts::PI * m * al.cos());
+    let eps =
+        ((ra1 * ra1 - rb1 * rb1).sqrt() + (ra2 * ra2 - rb2 * rb2).sqrt() - m * 33.0 * al.sin()) / (std::f64::consts::PI * m * al.cos());
     let g = Geometry::new(&p).unwrap();
     assert!((g.contact_ratio - eps).abs() < 1e-12);
     // Roll distances of one contact point add to a sin(alpha) (docs/model.md §1).

@@ -126,7 +126,14 @@ impl OdeSystem<f64, Y> for Reference<'_> {
 fn reference_te(p: &Parameters, t_end: f64) -> f64 {
     let sim = Simulation::new(p.clone()).unwrap();
     let s = sim.system();
-    let sys = Reference { sim: &sim, m: s.mass_matrix(), c: s.damping_matrix(), k: s.k_support, omega: Inputs::default().motor_speed, brake: 10.0 };
+    let sys = Reference {
+        sim: &sim,
+        m: s.mass_matrix(),
+        c: s.damping_matrix(),
+        k: s.k_support,
+        omega: Inputs::default().motor_speed,
+        brake: 10.0,
+    };
     let (q0, v0) = sim.physical_state();
     let mut y0 = Y::zeros();
     for (i, &d) in DOFS.iter().enumerate() {
@@ -135,7 +142,24 @@ fn reference_te(p: &Parameters, t_end: f64) -> f64 {
     }
     // Default safety factors; no stiffness test (the contact modes are stiff next to the first
     // trial step, which is only a question of cost here), a generous step budget.
-    let mut solver = Dop853::from_param(sys, 0.0, t_end, t_end, y0, 1e-11, 1e-16, 0.9, 0.0, 0.333, 6.0, t_end, 0.0, 10_000_000, u32::MAX, OutputType::Sparse);
+    let mut solver = Dop853::from_param(
+        sys,
+        0.0,
+        t_end,
+        t_end,
+        y0,
+        1e-11,
+        1e-16,
+        0.9,
+        0.0,
+        0.333,
+        6.0,
+        t_end,
+        0.0,
+        10_000_000,
+        u32::MAX,
+        OutputType::Sparse,
+    );
     solver.integrate().expect("DOP853");
     let y = solver.y_out().last().unwrap();
     sim.geometry().pinion.base * y[2] - sim.geometry().gear.base * y[5]

@@ -16,8 +16,14 @@ fn set_a_in_the_published_band() {
     assert!(k.single_pair_min > 1.3e8 && k.single_pair_min < 1.5e8, "single-pair min {:e}", k.single_pair_min);
     assert!(k.double_pair_max > 2.4e8 && k.double_pair_max < 2.7e8, "double-pair max {:e}", k.double_pair_max);
     let (c1, cg) = iso6336_stiffness(&Parameters::set_a(), g.contact_ratio);
-    println!("set A mean {:.4e} N/m: {:.3} x ISO 6336 c_gamma_alpha ({:.3e}); single max {:.3} x c' ({:.3e})",
-        k.mean, k.mean / cg, cg, k.pair.values().iter().cloned().fold(0.0, f64::max) / c1, c1);
+    println!(
+        "set A mean {:.4e} N/m: {:.3} x ISO 6336 c_gamma_alpha ({:.3e}); single max {:.3} x c' ({:.3e})",
+        k.mean,
+        k.mean / cg,
+        cg,
+        k.pair.values().iter().cloned().fold(0.0, f64::max) / c1,
+        c1
+    );
     // docs/model.md appendix C quotes c' = 12.65 and c_gamma_alpha = 18.7 N/(mm um) for 17/49: those figures are
     // for the reference modulus 206 GPa (its formula's E/206 factor is 1.019 at 210 GPa).
     let e = 210.0 / 206.0;

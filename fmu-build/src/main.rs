@@ -26,7 +26,10 @@ fn check_model_description(xml: &str) -> Result<usize, String> {
             Event::Eof => break,
             Event::Start(e) | Event::Empty(e) => {
                 let attr = |name: &str| -> Option<String> {
-                    e.attributes().flatten().find(|a| a.key.as_ref() == name.as_bytes()).map(|a| String::from_utf8_lossy(&a.value).into_owned())
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == name.as_bytes())
+                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
                 };
                 match e.name().as_ref() {
                     b"ScalarVariable" => {
@@ -155,7 +158,8 @@ fn case_fmu(out: &Path, start_values: &Path) -> Result<PathBuf, String> {
     let archive = std::fs::File::open(&main).map_err(|e| format!("{}: {e} (run fmu-build first)", main.display()))?;
     let mut zip = zip::ZipArchive::new(archive).map_err(|e| format!("{}: {e}", main.display()))?;
     let mut binary = Vec::new();
-    std::io::Read::read_to_end(&mut zip.by_name("binaries/linux64/GearDyn.so").map_err(|e| e.to_string())?, &mut binary).map_err(|e| e.to_string())?;
+    std::io::Read::read_to_end(&mut zip.by_name("binaries/linux64/GearDyn.so").map_err(|e| e.to_string())?, &mut binary)
+        .map_err(|e| e.to_string())?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     }

@@ -3,8 +3,8 @@
 
 use std::f64::consts::PI;
 
-pub mod indicators;
 pub mod ensemble;
+pub mod indicators;
 pub mod online;
 
 pub use indicators::{indicators, Indicators};

@@ -349,11 +349,9 @@ macro_rules! __fmi2_getter {
     ($fname:ident, $ty:ty, $imp:ident) => {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut $ty) -> fmi2Status {
-            with_instance::<M>(c, stringify!($fname), F::Get, |i| {
-                match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice_mut(out, n) }) {
-                    (Some(vr), Some(out)) => imp::$imp(i, vr, out),
-                    _ => i.null_argument(stringify!($fname)),
-                }
+            with_instance::<M>(c, stringify!($fname), F::Get, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice_mut(out, n) }) {
+                (Some(vr), Some(out)) => imp::$imp(i, vr, out),
+                _ => i.null_argument(stringify!($fname)),
             })
         }
     };
@@ -365,11 +363,9 @@ macro_rules! __fmi2_setter {
     ($fname:ident, $ty:ty, $imp:ident) => {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, val: *const $ty) -> fmi2Status {
-            with_instance::<M>(c, stringify!($fname), F::Set, |i| {
-                match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice(val, n) }) {
-                    (Some(vr), Some(val)) => imp::$imp(i, vr, val),
-                    _ => i.null_argument(stringify!($fname)),
-                }
+            with_instance::<M>(c, stringify!($fname), F::Set, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice(val, n) }) {
+                (Some(vr), Some(val)) => imp::$imp(i, vr, val),
+                _ => i.null_argument(stringify!($fname)),
             })
         }
     };

@@ -13,7 +13,7 @@ use fmi_sys::fmi2::*;
 use serde::{Deserialize, Serialize};
 
 use super::state_machine::{Function, State};
-use super::{Causality, CoSimulation, Value, VarType, Values, Variability, Variable};
+use super::{Causality, CoSimulation, Value, Values, VarType, Variability, Variable};
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
@@ -80,13 +80,7 @@ fn settable_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
 }
 
 fn parameter_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
-    M::table()
-        .vars
-        .iter()
-        .zip(&values.0)
-        .filter(|(v, _)| v.causality == Causality::Parameter)
-        .map(|(_, x)| x.clone())
-        .collect()
+    M::table().vars.iter().zip(&values.0).filter(|(v, _)| v.causality == Causality::Parameter).map(|(_, x)| x.clone()).collect()
 }
 
 impl<M: CoSimulation> Instance<M> {
@@ -459,7 +453,9 @@ fn check_range<M: CoSimulation>(inst: &Instance<M>, func: &str, v: &Variable, x:
             v.range_text()
         )));
     }
-    if let (VarType::Enumeration(t), Some(e)) = (v.ty, M::info().enum_types.iter().find(|e| matches!(v.ty, VarType::Enumeration(n) if n == e.name))) {
+    if let (VarType::Enumeration(t), Some(e)) =
+        (v.ty, M::info().enum_types.iter().find(|e| matches!(v.ty, VarType::Enumeration(n) if n == e.name)))
+    {
         if !e.items.iter().any(|i| i.1 as f64 == x) {
             let items: Vec<String> = e.items.iter().map(|i| format!("{} = {}", i.1, i.0)).collect();
             return Err(inst.error(&format!("{func}: {} = {x} is not an item of {t}: allowed {}", v.name, items.join(", "))));
@@ -537,10 +533,7 @@ pub fn do_step<M: CoSimulation>(inst: &mut Instance<M>, t: f64, h: f64) -> fmi2S
         return inst.error(&format!("fmi2DoStep: communicationStepSize = {h} must be > 0"));
     }
     if !t.is_finite() || (t - inst.time).abs() > time_tolerance(inst.time) {
-        return inst.error(&format!(
-            "fmi2DoStep: currentCommunicationPoint = {t} s does not match the FMU time {} s",
-            inst.time
-        ));
+        return inst.error(&format!("fmi2DoStep: currentCommunicationPoint = {t} s does not match the FMU time {} s", inst.time));
     }
     if let Some(stop) = inst.stop_time {
         if t + h > stop + time_tolerance(stop) {
@@ -647,7 +640,6 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
     OK
 }
 
-
 /// # Safety
 /// `s` is NULL or points to a slot holding NULL or a state of this model.
 pub unsafe fn free_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
@@ -720,7 +712,10 @@ fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String
     }
     let finite = saved.time.is_finite() && saved.start_time.is_finite() && saved.stop_time.is_none_or(|t| t.is_finite());
     if !finite || saved.time < saved.start_time || saved.stop_time.is_some_and(|t| t < saved.start_time) {
-        return Err(format!("times in the state are inconsistent (start {}, time {}, stop {:?})", saved.start_time, saved.time, saved.stop_time));
+        return Err(format!(
+            "times in the state are inconsistent (start {}, time {}, stop {:?})",
+            saved.start_time, saved.time, saved.stop_time
+        ));
     }
     Ok(())
 }

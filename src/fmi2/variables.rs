@@ -121,18 +121,9 @@ pub fn interface_guid(info: &ModelInfo, vars: &[Variable]) -> String {
     for e in info.enum_types {
         let _ = write!(text, "{}{:?};", e.name, e.items.iter().map(|i| (i.0, i.1)).collect::<Vec<_>>());
     }
-    let fnv = |seed: u64| {
-        text.bytes().fold(seed, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3))
-    };
+    let fnv = |seed: u64| text.bytes().fold(seed, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3));
     let (a, b) = (fnv(0xcbf29ce484222325), fnv(0x84222325cbf29ce4));
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        a >> 32,
-        (a >> 16) & 0xffff,
-        a & 0xffff,
-        b >> 48,
-        b & 0xffff_ffff_ffff
-    )
+    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
 }
 
 fn esc(s: &str) -> String {
@@ -266,8 +257,7 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
     }
     let _ = writeln!(w, "  </ModelVariables>");
     let _ = writeln!(w, "  <ModelStructure>");
-    let outputs: Vec<usize> =
-        vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
+    let outputs: Vec<usize> = vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
     let _ = writeln!(w, "    <Outputs>");
     for i in &outputs {
         let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
@@ -314,7 +304,14 @@ pub fn documentation_html(info: &ModelInfo, vars: &[Variable], intro_html: &str)
         let _ = writeln!(
             h,
             "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            esc(v.name), v.vr, v.ty, v.causality, esc(&unit), start, range, esc(v.description)
+            esc(v.name),
+            v.vr,
+            v.ty,
+            v.causality,
+            esc(&unit),
+            start,
+            range,
+            esc(v.description)
         );
     }
     h.push_str("</table></body></html>\n");

@@ -3,7 +3,6 @@
 
 pub mod variables;
 
-
 use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::{indicators, Indicators, OnlineSynchronousAverage};
@@ -45,11 +44,7 @@ fn indices() -> &'static Indices {
         let t = GearDynFmu::table();
         Indices {
             params: variables::parameters().into_iter().map(|p| (t.index(p.name), p)).collect(),
-            readings: variables::calculated()
-                .into_iter()
-                .chain(variables::outputs())
-                .map(|r| (t.index(r.name), r))
-                .collect(),
+            readings: variables::calculated().into_iter().chain(variables::outputs()).map(|r| (t.index(r.name), r)).collect(),
             motor_speed: t.index("motor.speed"),
             brake_torque: t.index("brake.torque"),
             sa_settle: t.index(variables::SA_SETTLE_TIME.0),
@@ -87,10 +82,7 @@ pub fn start_values_for(p: &Parameters) -> Vec<(&'static str, Value)> {
             ParamKind::Real(get, _) => (Value::Real(get(p)), Value::Real(get(&a))),
             ParamKind::Integer(get, _) => (Value::Integer(get(p)), Value::Integer(get(&a))),
             ParamKind::Boolean(get, _) => (Value::Boolean(get(p)), Value::Boolean(get(&a))),
-            ParamKind::ContactModel => (
-                Value::Integer(p.contact_model.value()),
-                Value::Integer(a.contact_model.value()),
-            ),
+            ParamKind::ContactModel => (Value::Integer(p.contact_model.value()), Value::Integer(a.contact_model.value())),
         };
         if x != y {
             out.push((param.name, x));
@@ -128,7 +120,8 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn build(values: &Values) -> Result<Self, String> {
-        let sim = Simulation::with_inputs(parameters_from(values).map_err(|e| e.to_string())?, inputs_from(values)).map_err(|e| e.to_string())?;
+        let sim =
+            Simulation::with_inputs(parameters_from(values).map_err(|e| e.to_string())?, inputs_from(values)).map_err(|e| e.to_string())?;
         let ix = indices();
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
         Ok(GearDynFmu { sim, sa, indicators: Indicators::default() })

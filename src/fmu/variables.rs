@@ -4,8 +4,8 @@
 
 use crate::diagnostics::Indicators;
 use crate::fmi2::{Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
-use crate::model::simulation::Outputs;
 use crate::model::parameters::{CONTACT_MODELS, CONTACT_MODEL_ITEMS};
+use crate::model::simulation::Outputs;
 use crate::model::{Inputs, Parameters, Simulation};
 
 /// A parameter: its row and how it maps onto `Parameters`.
@@ -51,7 +51,6 @@ pub enum ReadKind {
 pub const SA_SETTLE_TIME: (&str, u32, f64) = ("sa.settle_time", 90, 0.3);
 pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
 
-
 macro_rules! real {
     ($name:expr, $vr:expr, $unit:expr, $disp:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr) => {
         Param {
@@ -93,10 +92,12 @@ pub fn parameters() -> Vec<Param> {
         int!("gear.teeth", 11, [5.0, 1000.0], "number of gear teeth (driven gear)", |p| p.gear.teeth, u32),
         real!("module", 12, M, MM, [1e-4, 0.1], "normal module", |p| p.module),
         real!("face_width", 13, M, MM, [1e-4, 1.0], "face width b", |p| p.face_width),
-        real!("pressure_angle", 14, Some("rad"), Some("deg"), [10f64.to_radians(), 35f64.to_radians()], "pressure angle alpha", |p| p.pressure_angle),
+        real!("pressure_angle", 14, Some("rad"), Some("deg"), [10f64.to_radians(), 35f64.to_radians()], "pressure angle alpha", |p| p
+            .pressure_angle),
         real!("addendum_coefficient", 15, None, None, [0.5, 1.5], "addendum h_a* (in modules)", |p| p.addendum_coefficient),
         real!("dedendum_coefficient", 16, None, None, [0.8, 2.0], "dedendum h_f* (in modules)", |p| p.dedendum_coefficient),
-        real!("fillet_radius_coefficient", 17, None, None, [0.0, 0.5], "basic rack fillet radius rho_f* (in modules)", |p| p.fillet_radius_coefficient),
+        real!("fillet_radius_coefficient", 17, None, None, [0.0, 0.5], "basic rack fillet radius rho_f* (in modules)", |p| p
+            .fillet_radius_coefficient),
         real!("youngs_modulus", 18, Some("Pa"), Some("GPa"), [1e9, 1e12], "Young's modulus E of both gears", |p| p.youngs_modulus),
         real!("poisson_ratio", 19, None, None, [0.0, 0.49], "Poisson's ratio nu", |p| p.poisson_ratio),
         real!("pinion.bore_radius", 20, M, MM, [1e-4, 10.0], "pinion bore radius (fillet foundation)", |p| p.pinion.bore_radius),
@@ -105,15 +106,29 @@ pub fn parameters() -> Vec<Param> {
         real!("gear.mass", 31, Some("kg"), None, [1e-6, 1e5], "gear mass", |p| p.gear.mass),
         real!("pinion.polar_inertia", 32, Some("kg.m2"), None, [1e-12, 1e4], "pinion polar moment of inertia", |p| p.pinion.polar_inertia),
         real!("gear.polar_inertia", 33, Some("kg.m2"), None, [1e-12, 1e4], "gear polar moment of inertia", |p| p.gear.polar_inertia),
-        real!("pinion.transverse_inertia", 34, Some("kg.m2"), None, [1e-12, 1e4], "pinion transverse moment of inertia (tilt)", |p| p.pinion.transverse_inertia),
-        real!("gear.transverse_inertia", 35, Some("kg.m2"), None, [1e-12, 1e4], "gear transverse moment of inertia (tilt)", |p| p.gear.transverse_inertia),
+        real!("pinion.transverse_inertia", 34, Some("kg.m2"), None, [1e-12, 1e4], "pinion transverse moment of inertia (tilt)", |p| p
+            .pinion
+            .transverse_inertia),
+        real!("gear.transverse_inertia", 35, Some("kg.m2"), None, [1e-12, 1e4], "gear transverse moment of inertia (tilt)", |p| p
+            .gear
+            .transverse_inertia),
         real!("brake.inertia", 36, Some("kg.m2"), None, [1e-12, 1e4], "brake polar moment of inertia", |p| p.brake_inertia),
-        real!("pinion.bearing_stiffness", 37, Some("N/m"), None, [1.0, 1e12], "pinion bearing stiffness, each of x, y, z", |p| p.pinion.bearing_stiffness),
-        real!("gear.bearing_stiffness", 38, Some("N/m"), None, [1.0, 1e12], "gear bearing stiffness, each of x, y, z", |p| p.gear.bearing_stiffness),
-        real!("pinion.tilt_stiffness", 39, Some("N.m/rad"), None, [1.0, 1e12], "pinion tilt stiffness, both axes", |p| p.pinion.tilt_stiffness),
+        real!("pinion.bearing_stiffness", 37, Some("N/m"), None, [1.0, 1e12], "pinion bearing stiffness, each of x, y, z", |p| p
+            .pinion
+            .bearing_stiffness),
+        real!("gear.bearing_stiffness", 38, Some("N/m"), None, [1.0, 1e12], "gear bearing stiffness, each of x, y, z", |p| p
+            .gear
+            .bearing_stiffness),
+        real!("pinion.tilt_stiffness", 39, Some("N.m/rad"), None, [1.0, 1e12], "pinion tilt stiffness, both axes", |p| p
+            .pinion
+            .tilt_stiffness),
         real!("gear.tilt_stiffness", 40, Some("N.m/rad"), None, [1.0, 1e12], "gear tilt stiffness, both axes", |p| p.gear.tilt_stiffness),
-        real!("pinion.shaft_stiffness", 41, Some("N.m/rad"), None, [1e-3, 1e12], "input shaft torsional stiffness, motor to pinion", |p| p.pinion.shaft_stiffness),
-        real!("gear.shaft_stiffness", 42, Some("N.m/rad"), None, [1e-3, 1e12], "output shaft torsional stiffness, gear to brake", |p| p.gear.shaft_stiffness),
+        real!("pinion.shaft_stiffness", 41, Some("N.m/rad"), None, [1e-3, 1e12], "input shaft torsional stiffness, motor to pinion", |p| p
+            .pinion
+            .shaft_stiffness),
+        real!("gear.shaft_stiffness", 42, Some("N.m/rad"), None, [1e-3, 1e12], "output shaft torsional stiffness, gear to brake", |p| p
+            .gear
+            .shaft_stiffness),
         real!("damping_ratio", 43, None, None, [1e-4, 0.99], "modal damping ratio of every mode", |p| p.damping_ratio),
         real!("mesh.half_backlash", 60, M, UM, [0.0, 1e-3], "half the clearance between the flanks, b", |p| p.half_backlash),
         Param {
@@ -138,9 +153,14 @@ pub fn parameters() -> Vec<Param> {
         },
         int!("pinion.grade", 62, [1.0, 12.0], "DIN 3962 precision grade of the pinion", |p| p.pinion.grade, u32),
         int!("gear.grade", 63, [1.0, 12.0], "DIN 3962 precision grade of the gear", |p| p.gear.grade, u32),
-        real!("pinion.profile_cycles", 64, None, None, [0.0, 50.0], "nominal sine cycles of the pinion profile form deviation", |p| p.pinion.profile_cycles),
-        real!("gear.profile_cycles", 65, None, None, [0.0, 50.0], "nominal sine cycles of the gear profile form deviation", |p| p.gear.profile_cycles),
-        real!("profile_scatter", 66, None, None, [0.0, 0.5], "coefficient of variation of the per-tooth f_Ha, f_f, n", |p| p.profile_scatter),
+        real!("pinion.profile_cycles", 64, None, None, [0.0, 50.0], "nominal sine cycles of the pinion profile form deviation", |p| p
+            .pinion
+            .profile_cycles),
+        real!("gear.profile_cycles", 65, None, None, [0.0, 50.0], "nominal sine cycles of the gear profile form deviation", |p| p
+            .gear
+            .profile_cycles),
+        real!("profile_scatter", 66, None, None, [0.0, 0.5], "coefficient of variation of the per-tooth f_Ha, f_f, n", |p| p
+            .profile_scatter),
         int!("roughness_points", 67, [2.0, 10000.0], "points of the per-tooth roughness along the flank", |p| p.roughness_points, u32),
         Param {
             name: "profile_errors",
@@ -162,10 +182,27 @@ pub fn parameters() -> Vec<Param> {
             max: 1.0,
             description: "roughness points joined by a natural cubic spline (false: straight lines, with slope jumps)",
         },
-        real!("fault.diameter", 80, M, MM, [0.0, 0.1], "diameter d of the cylindrical cut in the driven gear (0: healthy)", |p| p.fault_diameter),
-        int!("fault.tooth", 81, [0.0, 999.0], "faulty gear tooth (teeth numbered in the order they enter the mesh)", |p| p.fault_tooth, u32),
-        real!("fault.center_offset", 82, M, MM, [-0.1, 0.1], "cut centre moved along the flank from the pitch point (arc length, + toward the tip)", |p| p.fault_center_offset),
-        real!("fault.depth_ratio", 83, None, None, [0.01, 0.99], "depth of the cut as a fraction of d (0.5: centre on the flank)", |p| p.fault_depth_ratio),
+        real!("fault.diameter", 80, M, MM, [0.0, 0.1], "diameter d of the cylindrical cut in the driven gear (0: healthy)", |p| p
+            .fault_diameter),
+        int!(
+            "fault.tooth",
+            81,
+            [0.0, 999.0],
+            "faulty gear tooth (teeth numbered in the order they enter the mesh)",
+            |p| p.fault_tooth,
+            u32
+        ),
+        real!(
+            "fault.center_offset",
+            82,
+            M,
+            MM,
+            [-0.1, 0.1],
+            "cut centre moved along the flank from the pitch point (arc length, + toward the tip)",
+            |p| p.fault_center_offset
+        ),
+        real!("fault.depth_ratio", 83, None, None, [0.01, 0.99], "depth of the cut as a fraction of d (0.5: centre on the flank)", |p| p
+            .fault_depth_ratio),
         Param {
             name: "seed",
             vr: 84,
@@ -205,12 +242,24 @@ pub fn calculated() -> Vec<Reading> {
         calc!("mesh.frequency", 102, Some("Hz"), None, "mesh frequency at the start motor speed", |s| {
             s.state().inputs.motor_speed * s.parameters().pinion.teeth as f64 / (2.0 * std::f64::consts::PI)
         }),
-        calc!("pinion.f_Ha", 103, M, UM, "nominal profile slope deviation of the pinion grade", |s| s.profile_deviations().pinion_nominal.f_ha),
-        calc!("pinion.f_f", 104, M, UM, "nominal profile form deviation of the pinion grade", |s| s.profile_deviations().pinion_nominal.f_f),
-        calc!("pinion.Err", 105, M, UM, "nominal irregularity (standard deviation) of the pinion grade", |s| s.profile_deviations().pinion_nominal.err),
+        calc!("pinion.f_Ha", 103, M, UM, "nominal profile slope deviation of the pinion grade", |s| s
+            .profile_deviations()
+            .pinion_nominal
+            .f_ha),
+        calc!("pinion.f_f", 104, M, UM, "nominal profile form deviation of the pinion grade", |s| s
+            .profile_deviations()
+            .pinion_nominal
+            .f_f),
+        calc!("pinion.Err", 105, M, UM, "nominal irregularity (standard deviation) of the pinion grade", |s| s
+            .profile_deviations()
+            .pinion_nominal
+            .err),
         calc!("gear.f_Ha", 106, M, UM, "nominal profile slope deviation of the gear grade", |s| s.profile_deviations().gear_nominal.f_ha),
         calc!("gear.f_f", 107, M, UM, "nominal profile form deviation of the gear grade", |s| s.profile_deviations().gear_nominal.f_f),
-        calc!("gear.Err", 108, M, UM, "nominal irregularity (standard deviation) of the gear grade", |s| s.profile_deviations().gear_nominal.err),
+        calc!("gear.Err", 108, M, UM, "nominal irregularity (standard deviation) of the gear grade", |s| s
+            .profile_deviations()
+            .gear_nominal
+            .err),
     ]
 }
 
@@ -231,24 +280,57 @@ pub fn outputs() -> Vec<Reading> {
         out!("gear.acceleration_x", 209, ACC, None, "gear acceleration, x", |o| o.gear_acceleration[0]),
         out!("gear.acceleration_y", 210, ACC, None, "gear acceleration, y", |o| o.gear_acceleration[1]),
         out!("gear.acceleration_z", 211, ACC, None, "gear acceleration, z", |o| o.gear_acceleration[2]),
-        out!("vibration.acceleration_x", 212, ACC, None, "sum of both gears' accelerations, x (the sensor)", |o| o.vibration_acceleration[0]),
-        out!("vibration.acceleration_y", 213, ACC, None, "sum of both gears' accelerations, y (the sensor)", |o| o.vibration_acceleration[1]),
-        out!("vibration.acceleration_z", 214, ACC, None, "sum of both gears' accelerations, z (the sensor)", |o| o.vibration_acceleration[2]),
-        out!("mesh.contact_angle", 215, Some("rad"), Some("deg"), "angle of the resultant mesh force to the pitch-circle tangent", |o| o.mesh_contact_angle),
+        out!("vibration.acceleration_x", 212, ACC, None, "sum of both gears' accelerations, x (the sensor)", |o| o.vibration_acceleration
+            [0]),
+        out!("vibration.acceleration_y", 213, ACC, None, "sum of both gears' accelerations, y (the sensor)", |o| o.vibration_acceleration
+            [1]),
+        out!("vibration.acceleration_z", 214, ACC, None, "sum of both gears' accelerations, z (the sensor)", |o| o.vibration_acceleration
+            [2]),
+        out!("mesh.contact_angle", 215, Some("rad"), Some("deg"), "angle of the resultant mesh force to the pitch-circle tangent", |o| o
+            .mesh_contact_angle),
         out!("mesh.force", 216, N, None, "sum of the pair forces (drive flank positive)", |o| o.mesh_force),
         out!("mesh.stiffness", 217, Some("N/m"), None, "stiffness of the pairs in contact now", |o| o.mesh_stiffness),
         out!("mesh.transmission_error", 218, M, UM, "dynamic transmission error r_bp phi_p - r_bg phi_g", |o| o.mesh_transmission_error),
-        Reading { name: "mesh.pairs_in_contact", vr: 219, kind: ReadKind::Integer(|o| o.mesh_pairs_in_contact as i32), unit: None, display: None, description: "number of tooth pairs touching" },
-        Reading { name: "mesh.in_contact", vr: 220, kind: ReadKind::Boolean(|o| o.mesh_in_contact), unit: None, display: None, description: "any tooth pair touching" },
-        out!("fault.displacement_error", 221, M, UM, "displacement error of the faulty pair now (0 out of mesh)", |o| o.fault_displacement_error),
-        out!("fault.contact_angle", 228, Some("rad"), Some("deg"), "geometric contact angle of the faulty pair (alpha out of mesh or healthy)", |o| o.fault_contact_angle),
+        Reading {
+            name: "mesh.pairs_in_contact",
+            vr: 219,
+            kind: ReadKind::Integer(|o| o.mesh_pairs_in_contact as i32),
+            unit: None,
+            display: None,
+            description: "number of tooth pairs touching",
+        },
+        Reading {
+            name: "mesh.in_contact",
+            vr: 220,
+            kind: ReadKind::Boolean(|o| o.mesh_in_contact),
+            unit: None,
+            display: None,
+            description: "any tooth pair touching",
+        },
+        out!("fault.displacement_error", 221, M, UM, "displacement error of the faulty pair now (0 out of mesh)", |o| o
+            .fault_displacement_error),
+        out!(
+            "fault.contact_angle",
+            228,
+            Some("rad"),
+            Some("deg"),
+            "geometric contact angle of the faulty pair (alpha out of mesh or healthy)",
+            |o| o.fault_contact_angle
+        ),
         out!("pinion.angle", 222, Some("rad"), Some("deg"), "accumulated pinion angle", |o| o.pinion_angle),
         out!("pinion.speed", 223, Some("rad/s"), Some("rpm"), "pinion speed", |o| o.pinion_speed),
         out!("gear.angle", 224, Some("rad"), Some("deg"), "accumulated gear angle", |o| o.gear_angle),
         out!("gear.speed", 225, Some("rad/s"), Some("rpm"), "gear speed", |o| o.gear_speed),
         out!("brake.speed", 226, Some("rad/s"), Some("rpm"), "brake speed", |o| o.brake_speed),
         out!("motor.torque", 227, Some("N.m"), None, "torque the motor delivers to the input shaft", |o| o.motor_torque),
-        Reading { name: "sa.revolutions", vr: 230, kind: ReadKind::SaRevolutions, unit: None, display: None, description: "whole gear revolutions in the online synchronous average" },
+        Reading {
+            name: "sa.revolutions",
+            vr: 230,
+            kind: ReadKind::SaRevolutions,
+            unit: None,
+            display: None,
+            description: "whole gear revolutions in the online synchronous average",
+        },
         sa!("sa.rms", 231, ACC, "RMS of the synchronous average of vibration.acceleration_y (gear revolution)", |i| i.rms),
         sa!("sa.kurtosis", 232, None, "kurtosis of the synchronous average", |i| i.kurtosis),
         sa!("sa.crest_factor", 233, None, "crest factor of the synchronous average", |i| i.crest_factor),
@@ -373,7 +455,9 @@ pub fn rows() -> Vec<Variable> {
         max: Some(65536.0),
         description: "points per gear revolution of the online synchronous average",
     });
-    for (r, causality) in calculated().into_iter().map(|r| (r, Causality::CalculatedParameter)).chain(outputs().into_iter().map(|r| (r, Causality::Output))) {
+    for (r, causality) in
+        calculated().into_iter().map(|r| (r, Causality::CalculatedParameter)).chain(outputs().into_iter().map(|r| (r, Causality::Output)))
+    {
         let ty = match r.kind {
             ReadKind::Real(_) | ReadKind::Calculated(_) | ReadKind::Sa(_) => VarType::Real,
             ReadKind::Integer(_) | ReadKind::SaRevolutions => VarType::Integer,

@@ -187,14 +187,7 @@ impl<'a> CornerGeometry<'a> {
 }
 
 impl CornerContact {
-    pub fn new(
-        geo: &Geometry,
-        module: f64,
-        dedendum: f64,
-        fillet: f64,
-        stiffness: (f64, f64),
-        fault: Option<&ToothFault>,
-    ) -> Self {
+    pub fn new(geo: &Geometry, module: f64, dedendum: f64, fillet: f64, stiffness: (f64, f64), fault: Option<&ToothFault>) -> Self {
         let cg = CornerGeometry::new(geo, module, dedendum, fillet);
         let limit = geo.base_pitch;
         // Walk out from the path end until the gap exceeds the reach or the flank ends.
@@ -217,9 +210,11 @@ impl CornerContact {
         let side = |from: f64, to: f64, f: &dyn Fn(f64) -> Option<CornerPoint>, k: f64, blocked: &dyn Fn(&CornerPoint) -> bool| {
             let xs: Vec<f64> = (0..CORNER_POINTS).map(|i| from + (to - from) * i as f64 / (CORNER_POINTS - 1) as f64).collect();
             // The path end itself is exact: gap 0, angle alpha (rounding aside).
-            let pts: Vec<CornerPoint> = xs.iter().map(|&s| f(s).or_else(|| f(s.clamp(from + REACH_STEP, to - REACH_STEP))).expect("inside the reach")).collect();
+            let pts: Vec<CornerPoint> =
+                xs.iter().map(|&s| f(s).or_else(|| f(s.clamp(from + REACH_STEP, to - REACH_STEP))).expect("inside the reach")).collect();
             // sin and cos are tabulated rather than the angle, so the step loop needs no sin_cos.
-            let rows = pts.iter().map(|c| [c.gap.max(0.0), c.contact_angle.sin(), c.contact_angle.cos(), c.pinion_arm, c.gear_arm]).collect();
+            let rows =
+                pts.iter().map(|c| [c.gap.max(0.0), c.contact_angle.sin(), c.contact_angle.cos(), c.pinion_arm, c.gear_arm]).collect();
             CornerSide {
                 from,
                 to,

@@ -91,10 +91,7 @@ impl Geometry {
                 "pinion.teeth",
                 p.pinion.teeth as f64,
                 format!(">= {min} with these gear teeth, module and pressure angle"),
-                format!(
-                    "interference: the gear tip reaches below the pinion base circle (path start s_A = {:.3} mm <= 0)",
-                    s_start * 1e3
-                ),
+                format!("interference: the gear tip reaches below the pinion base circle (path start s_A = {:.3} mm <= 0)", s_start * 1e3),
             ));
         }
         if g.contact_ratio < 1.0 {
@@ -108,10 +105,9 @@ impl Geometry {
         if pinion.root <= 0.0 || gear.root <= 0.0 {
             return Err(ParameterError::new("dedendum_coefficient", p.dedendum_coefficient, "a root radius > 0", ""));
         }
-        for (name, r, bore) in [
-            ("pinion.bore_radius", pinion.root, p.pinion.bore_radius),
-            ("gear.bore_radius", gear.root, p.gear.bore_radius),
-        ] {
+        for (name, r, bore) in
+            [("pinion.bore_radius", pinion.root, p.pinion.bore_radius), ("gear.bore_radius", gear.root, p.gear.bore_radius)]
+        {
             if bore >= 0.9 * r {
                 return Err(ParameterError::new(
                     name,

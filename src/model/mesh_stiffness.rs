@@ -83,9 +83,7 @@ impl Tooth {
             let t = 1.0 + c1 * ((a2 - a) * a.sin() - a.cos());
             3.0 * t * t * (a2 - a) * a.cos() / (2.0 * e * w * g(a).powi(3))
         });
-        let shear = integrate(&self.rule, panels, -a1, upper, |a| {
-            1.2 * (1.0 + nu) * (a2 - a) * a.cos() * c1 * c1 / (e * w * g(a))
-        });
+        let shear = integrate(&self.rule, panels, -a1, upper, |a| 1.2 * (1.0 + nu) * (a2 - a) * a.cos() * c1 * c1 / (e * w * g(a)));
         let axial = integrate(&self.rule, panels, -a1, upper, |a| (a2 - a) * a.cos() * s1 * s1 / (2.0 * e * w * g(a)));
         let mut c = ToothCompliance { bending, shear, axial, fillet: 0.0 };
         if r.root < r.base {
@@ -109,8 +107,7 @@ impl Tooth {
         let y_c = r.base * ((a1 + a2) * c1 - s1);
         let u_f = x_c - y_c * a1.tan() - r.root * theta_f.cos();
         let q = u_f / s_f;
-        let (l, m, p, qq) =
-            (sainsot(0, theta_f, h_f), sainsot(1, theta_f, h_f), sainsot(2, theta_f, h_f), sainsot(3, theta_f, h_f));
+        let (l, m, p, qq) = (sainsot(0, theta_f, h_f), sainsot(1, theta_f, h_f), sainsot(2, theta_f, h_f), sainsot(3, theta_f, h_f));
         c.fillet = c1 * c1 / (e * w) * (l * q * q + m * q + p * (1.0 + qq * a1.tan().powi(2)));
         c
     }

@@ -121,12 +121,7 @@ impl StepCoefficients {
     /// with force f0 + (f1 - f0) tau / h. Its exact flow over h by the matrix exponential.
     pub fn exponential(omega: f64, zeta: f64, h: f64) -> Self {
         let x = omega * h;
-        let a: M4 = [
-            [0.0, x, 0.0, 0.0],
-            [-x, -2.0 * zeta * x, x, 0.0],
-            [0.0, 0.0, 0.0, 1.0],
-            [0.0, 0.0, 0.0, 0.0],
-        ];
+        let a: M4 = [[0.0, x, 0.0, 0.0], [-x, -2.0 * zeta * x, x, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0]];
         let e = expm(&a);
         let w = omega;
         StepCoefficients {
@@ -154,7 +149,9 @@ mod tests {
 
     #[test]
     fn closed_form_matches_exponential() {
-        for (w, z, h) in [(4e4, 0.05, 1e-5), (1.2e4, 0.05, 2.5e-6), (6e4, 0.3, 1e-5), (3e3, 0.05, 1e-4), (650.0, 0.05, 1.6e-5), (650.0, 0.05, 1e-5)] {
+        for (w, z, h) in
+            [(4e4, 0.05, 1e-5), (1.2e4, 0.05, 2.5e-6), (6e4, 0.3, 1e-5), (3e3, 0.05, 1e-4), (650.0, 0.05, 1.6e-5), (650.0, 0.05, 1e-5)]
+        {
             let x = w * h;
             let a = if x >= 0.01 { StepCoefficients::closed_form(w, z, h) } else { StepCoefficients::series(w, z, h) };
             let b = StepCoefficients::exponential(w, z, h);

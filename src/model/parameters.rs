@@ -16,7 +16,14 @@ pub enum ContactModel {
 /// enumeration type and its decoding, the parameters and the study all read it, so a law is
 /// added in one row (and one match arm of the contact law).
 pub const CONTACT_MODELS: [(ContactModel, (&str, i32, &str)); 2] = [
-    (ContactModel::Unilateral, ("unilateral", 1, "drive-flank contact, clearance 2b, back-flank contact; tip corners outside the path with mesh.corner_contact (the default)")),
+    (
+        ContactModel::Unilateral,
+        (
+            "unilateral",
+            1,
+            "drive-flank contact, clearance 2b, back-flank contact; tip corners outside the path with mesh.corner_contact (the default)",
+        ),
+    ),
     (ContactModel::Linear, ("linear", 2, "k c for any sign, no backlash: the paper group's published simplification (pairs can pull)")),
 ];
 
@@ -245,13 +252,7 @@ fn check(name: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> 
     if v.is_finite() && lo_ok && hi_ok {
         Ok(())
     } else {
-        let range = format!(
-            "{}{}, {}{}",
-            if lo_open { "(" } else { "[" },
-            lo,
-            hi,
-            if hi_open { ")" } else { "]" }
-        );
+        let range = format!("{}{}, {}{}", if lo_open { "(" } else { "[" }, lo, hi, if hi_open { ")" } else { "]" });
         Err(ParameterError::new(name, v, range, ""))
     }
 }

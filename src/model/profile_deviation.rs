@@ -142,8 +142,7 @@ impl ProfileDeviations {
                     let f_f = rng.around(nom.f_f, p.profile_scatter);
                     let cycles = rng.around(g.profile_cycles, p.profile_scatter);
                     let phase = -PI + 2.0 * PI * rng.uniform();
-                    let roughness: Vec<f64> =
-                        (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.uniform() - 1.0)).collect();
+                    let roughness: Vec<f64> = (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.uniform() - 1.0)).collect();
                     let curvature = if p.roughness_spline { natural_spline_curvature(&roughness) } else { vec![] };
                     ToothProfile { f_ha, f_f, cycles, phase, err: nom.err, roughness, curvature }
                 })

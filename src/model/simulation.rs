@@ -10,8 +10,8 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::geometry::Geometry;
 use super::corner_contact::{CornerContact, COS, GAP, GEAR_ARM, PINION_ARM, SIN};
+use super::geometry::Geometry;
 use super::mesh_force::{self, ContactLaw, Coupling, Pair, PairKind, Piece, Solution, APPROACH, FAULT, MAX_DIRS, NOMINAL, RECESS};
 use super::mesh_stiffness::MeshStiffness;
 use super::modal_step::StepCoefficients;
@@ -376,7 +376,11 @@ impl Simulation {
         }
         for d in 0..NDOF {
             let (q, v) = (self.dof(d, &s.eta), self.dof(d, &s.eta_dot));
-            let bound = if matches!(d, PINION_ROT | GEAR_ROT | BRAKE_ROT | PINION_TILT_X | PINION_TILT_Y | GEAR_TILT_X | GEAR_TILT_Y) { 1.0 } else { 0.01 };
+            let bound = if matches!(d, PINION_ROT | GEAR_ROT | BRAKE_ROT | PINION_TILT_X | PINION_TILT_Y | GEAR_TILT_X | GEAR_TILT_Y) {
+                1.0
+            } else {
+                0.01
+            };
             if q.abs() > bound || v.abs() > 1e4 {
                 return Err(format!("degree of freedom {d} in the state is at {q:e} (velocity {v:e}), beyond the physical bound {bound}"));
             }
@@ -452,7 +456,13 @@ impl Simulation {
             let faulty_tooth = self.fault.as_ref().is_some_and(|f| k as u32 == f.tooth);
             let pair = match zone {
                 Zone::Path => {
-                    let mut pair = Pair { kind: PairKind::Path, dir: NOMINAL as u8, stiffness: self.stiffness.pair.eval(s), profile_error, offset: 0.0 };
+                    let mut pair = Pair {
+                        kind: PairKind::Path,
+                        dir: NOMINAL as u8,
+                        stiffness: self.stiffness.pair.eval(s),
+                        profile_error,
+                        offset: 0.0,
+                    };
                     if let Some(f) = self.fault.as_ref().filter(|f| faulty_tooth && s >= f.active.0 && s <= f.active.1) {
                         let mut ferr = f.displacement_error.eval(s);
                         // Interpolating next to an unreachable grid point: treat as unreachable.
@@ -576,7 +586,12 @@ impl Simulation {
     }
 
     /// OBSERVE = false skips the sensor computation in the step loop.
-    fn advance_inner<const OBSERVE: bool>(&mut self, dt: f64, inputs: Inputs, mut observe: impl FnMut(f64, f64, f64)) -> Result<(), SimError> {
+    fn advance_inner<const OBSERVE: bool>(
+        &mut self,
+        dt: f64,
+        inputs: Inputs,
+        mut observe: impl FnMut(f64, f64, f64),
+    ) -> Result<(), SimError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::BadArgument { name: "communication step", value: dt, allowed: "> 0" });
         }
@@ -730,7 +745,11 @@ impl Simulation {
                 // The next travel at which it passes e (t0 and e both lie in [0, pb)): comparisons
                 // give what (t0 - e) / pb rounded towards the motion would, without a division.
                 let target = if delta > 0.0 {
-                    if t0 < e { e } else { e + pb }
+                    if t0 < e {
+                        e
+                    } else {
+                        e + pb
+                    }
                 } else if t0 > e {
                     e
                 } else {
@@ -871,11 +890,8 @@ impl Simulation {
         for d in (0..MAX_DIRS).filter(|&d| present[d]) {
             cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
             for e in (d..MAX_DIRS).filter(|&e| present[e]) {
-                let v = if d == NOMINAL && e == NOMINAL {
-                    cache.a00
-                } else {
-                    (0..na).map(|a| cache.coeff[a].b1[0] * c[d][a] * c[e][a]).sum()
-                };
+                let v =
+                    if d == NOMINAL && e == NOMINAL { cache.a00 } else { (0..na).map(|a| cache.coeff[a].b1[0] * c[d][a] * c[e][a]).sum() };
                 cp.a[d][e] = v;
                 cp.a[e][d] = v;
             }

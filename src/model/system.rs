@@ -127,9 +127,7 @@ impl System {
         let mut pairs: Vec<(f64, Vec13)> = Vec::new();
         for members in &blocks {
             let n = members.len();
-            let sym = DMatrix::from_fn(n, n, |r, c| {
-                k[(members[r], members[c])] / (mass[members[r]] * mass[members[c]]).sqrt()
-            });
+            let sym = DMatrix::from_fn(n, n, |r, c| k[(members[r], members[c])] / (mass[members[r]] * mass[members[c]]).sqrt());
             let eig = SymmetricEigen::new(sym);
             for j in 0..n {
                 let mut v = Vec13::zeros();

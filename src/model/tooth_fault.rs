@@ -82,11 +82,7 @@ impl ToothFault {
                 "fault.diameter",
                 d,
                 format!("[0, {:.6}) m", thickness / p.fault_depth_ratio),
-                format!(
-                    "a cut {:.3} mm deep would go through the {:.3} mm thick tooth",
-                    p.fault_depth_ratio * d * 1e3,
-                    thickness * 1e3
-                ),
+                format!("a cut {:.3} mm deep would go through the {:.3} mm thick tooth", p.fault_depth_ratio * d * 1e3, thickness * 1e3),
             ));
         }
         let g = &geo.gear;
@@ -259,7 +255,11 @@ impl NotchedFlank {
         let (rb, root, tip) = self.radii;
         let eval = |tau: f64| {
             let q = on_arc(tau);
-            if Self::in_tooth(rb, root, tip, q) { advance(q) } else { None }
+            if Self::in_tooth(rb, root, tip, q) {
+                advance(q)
+            } else {
+                None
+            }
         };
         let h = 2.0 * PI / ARC_SAMPLES as f64;
         let (mut a, mut b) = (self.arc_param[i] - h, self.arc_param[i] + h);
