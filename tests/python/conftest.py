@@ -70,3 +70,12 @@ def slave(md, unzipdir, name="g", log=None):
     s.instantiate(callbacks=cb)
     s._keep = (cb, log)  # keep the ctypes callbacks alive as long as the instance
     return s, log
+
+
+def initialised(md, unzipdir, name="g", log=None):
+    """A slave set up at t = 0 and out of initialisation: ready to step."""
+    s, log = slave(md, unzipdir, name, log)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    return s, log

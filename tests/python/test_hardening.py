@@ -12,7 +12,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import FMU, Log, callbacks, slave, vr
+from conftest import Log, callbacks, initialised, slave, vr
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -38,10 +38,7 @@ def test_a_state_saved_before_initialisation_restores_that_run(md, unzipdir):
     s.exitInitializationMode()
     run_steps(s, md, 50)
     angle = s.getReal([vr(md, "pinion.angle")])[0]
-    fresh, _ = slave(md, unzipdir, "fresh")
-    fresh.setupExperiment(startTime=0.0)
-    fresh.enterInitializationMode()
-    fresh.exitInitializationMode()
+    fresh, _ = initialised(md, unzipdir, "fresh")
     run_steps(fresh, md, 50)
     assert angle == fresh.getReal([vr(md, "pinion.angle")])[0], angle  # 0.502 rad, not 1.004
     s.freeFMUstate(state)
@@ -68,10 +65,7 @@ def test_an_input_set_after_an_output_read_in_initialisation_makes_the_start(md,
 
 
 def _serialized(md, unzipdir):
-    s, log = slave(md, unzipdir)
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
+    s, log = initialised(md, unzipdir)
     run_steps(s, md, 5)
     state = s.getFMUstate()
     data = bytes(s.serializeFMUstate(state))
@@ -187,10 +181,7 @@ def test_states_the_importer_never_freed_go_with_the_instance(md, unzipdir):
         return int(next(l for l in open("/proc/self/status") if l.startswith("VmRSS")).split()[1])
 
     def cycle():
-        s, _ = slave(md, unzipdir, "leaky")
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        s.exitInitializationMode()
+        s, _ = initialised(md, unzipdir, "leaky")
         for _ in range(20):
             s.getFMUstate()  # never freed by the importer
         s.terminate()
