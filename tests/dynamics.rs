@@ -205,7 +205,7 @@ fn repeated_runs_are_bit_identical_and_snapshots_resume_exactly() {
     let mut b = Simulation::new(p).unwrap();
     let (ra, rb) = (go(&mut a, 3000), go(&mut b, 3000));
     assert_eq!(ra, rb);
-    let snap = a.state().clone();
+    let snap = *a.state();
     let cont = go(&mut a, 2000);
     b.set_state(snap);
     assert_eq!(go(&mut b, 2000), cont);

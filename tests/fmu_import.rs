@@ -1,7 +1,7 @@
 //! The packed FMU through a second, independent importer: fmi-rs (`fmi` crate). It must give the
 //! same outputs as fmpy for the same inputs and seed, bit for bit.
 //! Needs target/fmu/GearDyn.fmu and the Python environment: `./test.sh` builds both and runs it.
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fmi::fmi2::import::Fmi2Import;
@@ -72,7 +72,7 @@ for k in range(steps):
 s.terminate()
 "#;
 
-fn with_fmpy(fmu: &PathBuf) -> Vec<[f64; 3]> {
+fn with_fmpy(fmu: &Path) -> Vec<[f64; 3]> {
     let python = std::env::var("GEARDYN_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root().join(".venv/bin/python"));
     let [a, b, c] = vrs();
     let out = Command::new(&python)
@@ -84,7 +84,7 @@ fn with_fmpy(fmu: &PathBuf) -> Vec<[f64; 3]> {
         .unwrap()
         .lines()
         .map(|l| {
-            let v: Vec<f64> = l.split(' ').map(|x| hex_to_f64(x)).collect();
+            let v: Vec<f64> = l.split(' ').map(hex_to_f64).collect();
             [v[0], v[1], v[2]]
         })
         .collect()
@@ -140,7 +140,7 @@ fn fmi_rs_and_fmpy_give_the_same_outputs_bit_for_bit() {
 #[test]
 fn hex_floats_read_back_exactly() {
     for x in [1.0f64, -0.1, 123.456e-7, 0.0, 5e-324, f64::MAX] {
-        let text = format!("{}", py_hex(x));
+        let text = py_hex(x);
         assert_eq!(hex_to_f64(&text).to_bits(), x.to_bits(), "{text}");
     }
 }

@@ -54,7 +54,8 @@ fn contact_ratio_below_one_is_rejected() {
 #[test]
 fn out_of_range_parameters_name_value_and_range() {
     use geardyn::model::parameters::check_ranges;
-    let cases: Vec<(&str, Box<dyn Fn(&mut Parameters)>)> = vec![
+    type Break = Box<dyn Fn(&mut Parameters)>;
+    let cases: Vec<(&str, Break)> = vec![
         ("module", Box::new(|p| p.module = -1.0)),
         ("pinion.grade", Box::new(|p| p.pinion.grade = 13)),
         ("gear.teeth", Box::new(|p| p.gear.teeth = 3)),

@@ -156,7 +156,7 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn snapshot(&self) -> Snapshot {
-        Snapshot { sim: self.sim.state().clone(), sa: self.sa.clone(), indicators: self.indicators }
+        Snapshot { sim: *self.sim.state(), sa: self.sa.clone(), indicators: self.indicators }
     }
 
     unsafe fn unload() {
@@ -177,7 +177,7 @@ impl CoSimulation for GearDynFmu {
                 return Err(format!("{name} = {x} in the state is not finite"));
             }
         }
-        self.sim.set_state(s.sim.clone());
+        self.sim.set_state(s.sim);
         self.sa = s.sa.clone();
         self.indicators = s.indicators;
         Ok(())

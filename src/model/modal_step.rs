@@ -156,6 +156,8 @@ mod tests {
             let a = if x >= 0.01 { StepCoefficients::closed_form(w, z, h) } else { StepCoefficients::series(w, z, h) };
             let b = StepCoefficients::exponential(w, z, h);
             let scale = [[1.0, w], [1.0 / w, 1.0]];
+            // r and k index four 2x2 coefficient matrices at once: indices read clearer here.
+            #[allow(clippy::needless_range_loop)]
             for r in 0..2 {
                 for k in 0..2 {
                     assert!((a.a[r][k] - b.a[r][k]).abs() * scale[r][k] < 1e-12, "a {r}{k} at w h = {x}");

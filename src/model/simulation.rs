@@ -721,8 +721,8 @@ impl Simulation {
             p[d] = if d == NOMINAL { self.stiffness.mean * y[d] - ev.force[d] } else { -ev.force[d] };
         }
         let st = &mut self.state;
-        for a in 0..na {
-            st.mesh_modal[a] = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
+        for (a, m) in st.mesh_modal.iter_mut().enumerate().take(na) {
+            *m = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
         }
         st.solution = Solution { y, p, eval: ev };
         st.fault_angle = pos.fault_angle;
@@ -954,9 +954,9 @@ impl Simulation {
         let zeta = self.system.damping_ratio;
         let tb = st.inputs.brake_torque;
         let mut acc = [0.0; NDOF];
-        for a in 0..self.modes.len() {
-            let w = self.system.omega[self.modes[a]];
-            acc[a] = self.b_brake[a] * tb + st.mesh_modal[a] - 2.0 * zeta * w * st.eta_dot[a] - w * w * st.eta[a];
+        for (a, (x, &mode)) in acc.iter_mut().zip(&self.modes).enumerate() {
+            let w = self.system.omega[mode];
+            *x = self.b_brake[a] * tb + st.mesh_modal[a] - 2.0 * zeta * w * st.eta_dot[a] - w * w * st.eta[a];
         }
         acc
     }
