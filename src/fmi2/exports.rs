@@ -43,12 +43,14 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
                 with_instance::<M>(c, "fmi2SetDebugLogging", F::SetDebugLogging, |i| {
+                    // SAFETY: `cats` points to `n` category strings (n = 0 may be NULL), as fmi2SetDebugLogging defines.
                     let Some(cats) = (unsafe { imp::slice(cats, n) }) else { return i.null_argument("fmi2SetDebugLogging") };
                     let mut names = Vec::with_capacity(n);
                     for &p in cats {
                         if p.is_null() {
                             return i.null_argument("fmi2SetDebugLogging");
                         }
+                        // SAFETY: `p` is non-NULL (checked above) and, by the standard, a NUL-terminated category name.
                         match unsafe { std::ffi::CStr::from_ptr(p) }.to_str() {
                             Ok(s) => names.push(s),
                             Err(_) => return i.report("fmi2SetDebugLogging", "category is not UTF-8"),
@@ -68,11 +70,13 @@ macro_rules! export_fmi2 {
                 _visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
+                // SAFETY: the importer passes what fmi2Instantiate defines: NULL or NUL-terminated strings and a callback struct; instantiate checks each for NULL.
                 unsafe { imp::instantiate::<M>(name, ty, guid, resources, functions, logging_on) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                // SAFETY: `c` is NULL or a component fmi2Instantiate returned, freed once, as the standard requires of the importer.
                 unsafe { imp::free_instance::<M>(c) }
             }
 
@@ -121,16 +125,19 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
+                // SAFETY: `s` is NULL (checked inside) or the importer's FMUstate slot.
                 with_instance::<M>(c, "fmi2GetFMUstate", F::FmuState, |i| unsafe { imp::get_fmu_state(i, s) })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
+                // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
                 with_instance::<M>(c, "fmi2SetFMUstate", F::FmuState, |i| unsafe { imp::set_fmu_state(i, s) })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
+                // SAFETY: `s` is NULL (checked inside) or the importer's slot holding NULL or a state of this instance.
                 with_instance::<M>(c, "fmi2FreeFMUstate", F::FmuState, |i| unsafe { imp::free_fmu_state(i, s) })
             }
 
@@ -140,8 +147,10 @@ macro_rules! export_fmi2 {
                     if size.is_null() {
                         return i.null_argument("fmi2SerializedFMUstateSize");
                     }
+                    // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
                     match unsafe { imp::serialize::<M>(s) } {
                         Ok(b) => {
+                            // SAFETY: `size` is non-NULL (checked above) and points to the importer's size_t.
                             unsafe { *size = b.len() };
                             OK
                         }
@@ -152,8 +161,10 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
+                // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
                 with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| match unsafe { imp::serialize::<M>(s) } {
                     Ok(b) if b.len() <= size && !buf.is_null() => {
+                        // SAFETY: `buf` is non-NULL with room for `size` >= b.len() bytes (the match guard), and the importer's buffer cannot overlap our freshly allocated one.
                         unsafe { std::ptr::copy_nonoverlapping(b.as_ptr() as *const fmi2Byte, buf, b.len()) };
                         OK
                     }
@@ -165,12 +176,14 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
                 with_instance::<M>(c, "fmi2DeSerializeFMUstate", F::FmuState, |i| {
+                    // SAFETY: `buf` holds `size` bytes (size = 0 may be NULL), as fmi2DeSerializeFMUstate defines.
                     let Some(bytes) = (unsafe { imp::slice(buf as *const u8, size) }) else { return i.null_argument("fmi2DeSerializeFMUstate") };
                     if s.is_null() {
                         return i.null_argument("fmi2DeSerializeFMUstate");
                     }
                     match imp::deserialize::<M>(bytes) {
                         Ok(saved) => {
+                            // SAFETY: `s` is non-NULL (checked above) and points to the importer's FMUstate slot.
                             unsafe { *s = i.store_deserialized(saved) };
                             OK
                         }
@@ -234,6 +247,7 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status {
                 with_instance::<M>(c, "fmi2GetStatus", F::GetStatus, |i| match imp::get_status_kind(i, "fmi2GetStatus", k) {
                     Ok(_) if !v.is_null() => {
+                        // SAFETY: `v` is non-NULL (the match guard) and points to the importer's fmi2Status.
                         unsafe { *v = OK };
                         OK
                     }
@@ -244,6 +258,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real) -> fmi2Status {
+                // SAFETY: `v` is NULL or points to the importer's fmi2Real; as_mut turns NULL into None.
                 with_instance::<M>(c, "fmi2GetRealStatus", F::GetStatus, |i| match unsafe { v.as_mut() } {
                     Some(v) => imp::get_real_status(i, k, v),
                     None => i.null_argument("fmi2GetRealStatus"),
@@ -262,6 +277,7 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status {
                 with_instance::<M>(c, "fmi2GetBooleanStatus", F::GetStatus, |i| match imp::get_status_kind(i, "fmi2GetBooleanStatus", k) {
                     Ok(b) if !v.is_null() => {
+                        // SAFETY: `v` is non-NULL (the match guard) and points to the importer's fmi2Boolean.
                         unsafe { *v = b as fmi2Boolean };
                         OK
                     }
@@ -349,6 +365,7 @@ macro_rules! __fmi2_getter {
     ($fname:ident, $ty:ty, $imp:ident) => {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut $ty) -> fmi2Status {
+            // SAFETY: `vr` and `out` point to `n` elements each, as the standard defines; slice refuses NULL with n > 0, and the importer's arrays do not alias.
             with_instance::<M>(c, stringify!($fname), F::Get, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice_mut(out, n) }) {
                 (Some(vr), Some(out)) => imp::$imp(i, vr, out),
                 _ => i.null_argument(stringify!($fname)),
@@ -363,6 +380,7 @@ macro_rules! __fmi2_setter {
     ($fname:ident, $ty:ty, $imp:ident) => {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, val: *const $ty) -> fmi2Status {
+            // SAFETY: `vr` and `val` point to `n` elements each, as the standard defines; slice refuses NULL with n > 0.
             with_instance::<M>(c, stringify!($fname), F::Set, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice(val, n) }) {
                 (Some(vr), Some(val)) => imp::$imp(i, vr, val),
                 _ => i.null_argument(stringify!($fname)),
@@ -382,6 +400,7 @@ macro_rules! __fmi2_model_exchange {
                 return ERROR;
             }
             $crate::fmi2::instance::guarded(ERROR, || {
+                // SAFETY: `c` is non-NULL (checked above) and a component this library returned from fmi2Instantiate, not freed.
                 let i = unsafe { &mut *(c as *mut imp::Instance<M>) };
                 imp::unsupported(i, stringify!($fname), "this FMU is Co-Simulation only")
             })

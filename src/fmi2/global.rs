@@ -26,6 +26,7 @@ impl<T> Global<T> {
             Err(existing) => {
                 // SAFETY: `new` lost the race and was never shared; `existing` is the global's.
                 drop(unsafe { Box::from_raw(new) });
+                // SAFETY: `existing` is the global's value, from Box::into_raw, freed only at unload.
                 unsafe { &*existing }
             }
         }

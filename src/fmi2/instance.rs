@@ -188,6 +188,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
         let Some(logger) = cb.logger else {
             return std::ptr::null_mut(); // a NULL logger is refused: errors could not be reported
         };
+        // SAFETY: instanceName is NULL or a NUL-terminated string (fmi2Instantiate's contract).
         let name = unsafe { cstr(instance_name) }.unwrap_or("");
         let info = M::info();
         let mut inst = Instance::<M> {
@@ -217,6 +218,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
             return std::ptr::null_mut();
         }
         let expected = super::guid::<M>();
+        // SAFETY: fmuGUID is NULL or a NUL-terminated string (fmi2Instantiate's contract).
         match unsafe { cstr(guid) } {
             Some(g) if g == expected => {}
             g => {
@@ -225,6 +227,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
             }
         }
         // Start values shipped with this FMU (a case of a cross-check tree) become its defaults.
+        // SAFETY: fmuResourceLocation is NULL or a NUL-terminated URI (fmi2Instantiate's contract).
         let location = unsafe { cstr(resources) }.and_then(super::start_file::uri_to_path);
         if let Some(file) = location.map(|dir| dir.join(super::start_file::FILE)).filter(|f| f.is_file()) {
             let parsed = std::fs::read_to_string(&file)
@@ -260,6 +263,7 @@ pub unsafe fn free_instance<M: CoSimulation>(c: fmi2Component) {
             inst.error("fmi2FreeInstance: illegal call sequence");
             return;
         }
+        // SAFETY: a component fmi2Instantiate returned (Box::into_raw), freed once.
         let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
         for &p in &inst.states {
             // SAFETY: states this instance allocated and the importer did not free.
@@ -520,6 +524,7 @@ pub fn set_boolean<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &
 pub fn set_string<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[fmi2String]) -> fmi2Status {
     let mut values = Vec::with_capacity(vals.len());
     for &p in vals {
+        // SAFETY: each pointer of the importer's string array is NULL or a NUL-terminated string.
         match unsafe { cstr(p) } {
             Some(s) => values.push(Value::String(s.to_string())),
             None => return inst.error("fmi2SetString: NULL or non-UTF-8 string"),
@@ -591,8 +596,9 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
     if s.is_null() {
         return inst.error("fmi2SetFMUstate: FMUstate is NULL");
     }
-    // SAFETY: a state this library allocated for this or another live instance of this FMU and
-    // not freed (masters may hand one instance's state to another).
+    // SAFETY: `s` is non-NULL (checked above) and a state this library allocated for this or
+    // another live instance of this FMU and not freed (masters may hand one instance's state to
+    // another).
     let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
     if let Err(e) = check_saved::<M>(&saved) {
         return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));

@@ -53,6 +53,7 @@ impl VariableTable {
         let raw = Box::into_raw(rows.into_boxed_slice());
         // SAFETY: the rows stay allocated until Drop, and the table lives in a Global that is
         // freed only when the library unloads, after which nothing uses `vars`.
+        // SAFETY: `raw` came from Box::into_raw just above and is freed only by Drop.
         let mut t = Self::new(unsafe { &*raw });
         t.owned = Some(raw);
         t
