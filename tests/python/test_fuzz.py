@@ -18,9 +18,10 @@ def test_regressions_and_corpus_replay_clean(fmu_path):
     assert failures == [], failures[:5]
 
 
-def test_a_bounded_fuzz_run_finds_no_crash_hang_or_wrong_ok(fmu_path):
+def test_a_bounded_fuzz_run_finds_no_crash_hang_or_wrong_ok(fmu_path, capsys):
     seconds = float(os.environ.get("GEARDYN_FUZZ_SECONDS", "15"))
     n_seq, n_calls, failures = fuzz_fmi.fuzz(fmu_path, seconds, 7)
-    print(f"fuzz: {n_seq} sequences, {n_calls} calls, {len(failures)} failures in {seconds} s")
+    with capsys.disabled():  # the figures belong in CI's log, passed or not
+        print(f"\nfuzz: {n_seq} sequences, {n_calls} calls, {len(failures)} failures in {seconds} s")
     assert n_seq > 100
     assert failures == [], failures[:5]
