@@ -217,52 +217,52 @@ fn quasi_static_transmission_error_follows_the_static_contact_solution() {
     assert!(worst_plain < 0.02 * scale_plain, "{worst_plain} m against 2 % of {scale_plain} m");
 }
 
-/// Largest TE inside the cut and, at that moment, how far the next (approaching) pair lets the
-/// gears fly: its closing approach (gap - errors), plus its elastic compression, plus the exact
-/// difference between the approach along its normal and the TE. The second is None when no pair
-/// waits before A.
-fn free_flight(d: f64, corner: bool, seed: u64) -> (f64, Option<f64>) {
+/// Inside the cut: the largest TE, and the largest overlap at the next (approaching) pair's corner,
+/// both judged with the corner geometry of a twin that has corner contact on: its approach along
+/// the corner normal plus its drive offset (errors minus gap). A positive overlap is material
+/// passing through material; with corner contact only the elastic compression F / k may remain.
+fn free_flight(d: f64, corner: bool, seed: u64) -> (f64, f64, f64) {
     use geardyn::model::mesh_force::PairKind;
-    use geardyn::model::system::{GEAR_ROT, PINION_ROT};
     use geardyn::model::{Inputs, Simulation};
     let mut p = Parameters::set_a().with_fault(d).with_seed(seed);
+    let twin = Simulation::new(p.clone()).unwrap();
     p.corner_contact = corner;
     let mut sim = Simulation::new(p).unwrap();
-    let (rbp, rbg) = (sim.geometry().pinion.base, sim.geometry().gear.base);
-    let (mut worst, mut bound) = (f64::NEG_INFINITY, None);
+    let (mut worst_te, mut overlap, mut elastic) = (f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64);
     while sim.time() < 0.4 {
         sim.advance(1e-5, Inputs::default()).unwrap();
         if sim.state().fault_error == 0.0 {
             continue; // the faulty pair is not inside its cut
         }
-        let te = sim.outputs().mesh_transmission_error;
-        if te > worst {
-            worst = te;
-            let (q, _) = sim.physical_state();
-            bound = sim.pairs().iter().find(|r| r.kind == PairKind::ApproachCorner && r.drive_offset.is_some()).map(|r| {
-                let y = r.direction.dot(&q);
-                let te_now = rbp * q[PINION_ROT] - rbg * q[GEAR_ROT];
-                -r.drive_offset.unwrap() + r.force.max(0.0) / r.stiffness + (te_now - y)
-            });
+        worst_te = worst_te.max(sim.outputs().mesh_transmission_error);
+        let (q, _) = sim.physical_state();
+        for r in twin.pairs_at_motor_angle(sim.state().motor_angle) {
+            if let (PairKind::ApproachCorner, Some(offset)) = (r.kind, r.drive_offset) {
+                overlap = overlap.max(r.direction.dot(&q) + offset);
+            }
+        }
+        for r in sim.pairs().iter().filter(|r| r.kind == PairKind::ApproachCorner) {
+            elastic = elastic.max(r.force / r.stiffness);
         }
     }
-    (worst, bound)
+    (worst_te, overlap, elastic)
 }
 
 #[test]
 fn corner_contact_bounds_the_free_flight_in_the_cut() {
     for d in [3.0e-3, 3.5e-3, 4.0e-3] {
-        let (on, bound) = free_flight(d, true, 0);
-        let (off, _) = free_flight(d, false, 0);
+        let (on, overlap_on, elastic) = free_flight(d, true, 0);
+        let (off, overlap_off, _) = free_flight(d, false, 0);
         println!(
-            "d = {d}: largest TE in the cut {:.2} um with corner contact (bound {:?} um), {:.2} um without",
-            on * 1e6,
-            bound.map(|b| b * 1e6),
-            off * 1e6
+            "d = {d}: largest TE in the cut {:.2} um with corner contact, {:.2} um without; corner overlap {:.2} um (elastic {:.2} um) with, {:.2} um without",
+            on * 1e6, off * 1e6, overlap_on * 1e6, elastic * 1e6, overlap_off * 1e6
         );
         assert!(on < off, "d = {d}: corner contact must shorten the flight: {on} vs {off}");
-        let bound = bound.expect("a pair waits before A while the cut passes");
-        assert!(on <= bound + 1e-9, "d = {d}: TE {on} m beyond the next pair's closing approach {bound} m");
+        // The gears never fly past the roll at which the next pair's corner gap closes: what
+        // overlaps there is the contact's elastic compression, nothing more.
+        assert!(overlap_on <= elastic + 1e-9, "d = {d}: overlap {overlap_on} m beyond the elastic {elastic} m");
+        // Without corner contact the same check fails: the flanks pass through each other.
+        assert!(overlap_off > 10e-6, "d = {d}: without corner contact the corner overlaps by {overlap_off} m");
     }
 }
 

@@ -184,7 +184,7 @@ macro_rules! export_fmi2 {
                     match imp::deserialize::<M>(bytes) {
                         Ok(saved) => {
                             // SAFETY: `s` is non-NULL (checked above) and points to the importer's FMUstate slot.
-                            unsafe { *s = i.store_deserialized(saved) };
+                            unsafe { *s = i.own_state(saved) };
                             OK
                         }
                         Err(e) => i.report("fmi2DeSerializeFMUstate", &e),

@@ -7,7 +7,7 @@
 //!   usable;
 //! - a panic never crosses the C boundary: it is caught, logged, and returned as fmi2Error.
 
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, CStr, CString};
 
 use fmi_sys::fmi2::*;
 use serde::{Deserialize, Serialize};
@@ -579,9 +579,7 @@ pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut f
     // SAFETY: `out` points to the importer's fmi2FMUstate slot.
     unsafe {
         if (*out).is_null() {
-            let p = Box::into_raw(Box::new(saved));
-            inst.states.push(p as usize);
-            *out = p as *mut c_void;
+            *out = inst.own_state(saved);
         } else {
             // A state handed back for reuse is overwritten in place.
             *((*out) as *mut Saved<M::Snapshot>) = saved;
@@ -665,13 +663,6 @@ pub unsafe fn free_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: *mut fm
         }
     }
     OK
-}
-
-/// Hands a deserialized state to the instance, which owns it from now on.
-pub fn adopt_state<M: CoSimulation>(inst: &mut Instance<M>, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
-    let p = Box::into_raw(Box::new(saved));
-    inst.states.push(p as usize);
-    p as fmi2FMUstate
 }
 
 /// # Safety
@@ -808,9 +799,11 @@ impl<M: CoSimulation> Instance<M> {
     pub fn null_argument(&self, func: &str) -> fmi2Status {
         self.error(&format!("{func}: NULL array with a non-zero count"))
     }
-    /// A deserialized state becomes one of this instance's states (freed with it at the latest).
-    pub fn store_deserialized(&mut self, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
-        adopt_state(self, saved)
+    /// A new state of this instance: it owns it, and frees it with itself at the latest.
+    pub fn own_state(&mut self, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
+        let p = Box::into_raw(Box::new(saved));
+        self.states.push(p as usize);
+        p as fmi2FMUstate
     }
     pub fn report(&self, func: &str, e: &str) -> fmi2Status {
         self.error(&format!("{func}: {e}"))

@@ -58,20 +58,9 @@ pub const PINION_ARM: usize = 3;
 pub const GEAR_ARM: usize = 4;
 
 impl CornerSide {
-    #[inline]
-    pub fn contains(&self, s: f64) -> bool {
-        s >= self.from && s <= self.to
-    }
-
     /// Gap at pair position s, m.
     pub fn gap(&self, s: f64) -> f64 {
         self.table.eval(s)[GAP]
-    }
-
-    /// Contact angle at pair position s, rad.
-    pub fn contact_angle(&self, s: f64) -> f64 {
-        let v = self.table.eval(s);
-        v[SIN].atan2(v[COS])
     }
 
     /// True where the faulty gear tooth has no material at the corner contact.

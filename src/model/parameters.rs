@@ -46,9 +46,6 @@ impl ContactModel {
     pub fn value(self) -> i32 {
         self.item().1
     }
-    pub fn name(self) -> &'static str {
-        self.item().0
-    }
     /// The law of an enumeration value; an unknown value is an error naming the allowed ones.
     pub fn from_value(v: i32) -> Result<Self, ParameterError> {
         CONTACT_MODELS.iter().find(|r| r.1 .1 == v).map(|r| r.0).ok_or_else(|| {

@@ -103,12 +103,4 @@ impl<const N: usize> UniformTableN<N> {
         let (a, b) = (&self.values[i], &self.values[i + 1]);
         std::array::from_fn(|k| a[k] + (b[k] - a[k]) * f)
     }
-
-    pub fn len(&self) -> usize {
-        self.values.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
-    }
 }
