@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{20bdfeb1-ce70-8b20-a0d9-706b31cc3f4f}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{4dc76f4a-29ec-298d-5c1e-4c52fdeadc0a}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.1.0" generationTool="GearDyn 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -49,6 +49,10 @@
     </Unit>
     <Unit name="Hz">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+      <DisplayUnit name="kW" factor="0.001"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -408,38 +412,42 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 86 -->
+    <ScalarVariable name="damping.power" valueReference="229" description="power dissipated by the modal damping" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- 87 -->
     <ScalarVariable name="sa.revolutions" valueReference="230" description="whole gear revolutions in the online synchronous average" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 87 -->
+    <!-- 88 -->
     <ScalarVariable name="sa.rms" valueReference="231" description="RMS of the synchronous average of vibration.acceleration_y (gear revolution)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 88 -->
+    <!-- 89 -->
     <ScalarVariable name="sa.kurtosis" valueReference="232" description="kurtosis of the synchronous average" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 89 -->
+    <!-- 90 -->
     <ScalarVariable name="sa.crest_factor" valueReference="233" description="crest factor of the synchronous average" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 90 -->
+    <!-- 91 -->
     <ScalarVariable name="sa.fm0" valueReference="234" description="FM0: peak-to-peak over the sum of mesh-harmonic amplitudes" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 91 -->
+    <!-- 92 -->
     <ScalarVariable name="sa.fm4" valueReference="235" description="FM4: kurtosis of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 92 -->
+    <!-- 93 -->
     <ScalarVariable name="sa.m6a" valueReference="236" description="M6A: sixth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 93 -->
+    <!-- 94 -->
     <ScalarVariable name="sa.m8a" valueReference="237" description="M8A: eighth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 94 -->
+    <!-- 95 -->
     <ScalarVariable name="sa.energy_ratio" valueReference="238" description="energy ratio: RMS of the difference over RMS of the regular signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
@@ -484,6 +492,7 @@
       <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
+      <Unknown index="95"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="48"/>
@@ -533,6 +542,7 @@
       <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
+      <Unknown index="95"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

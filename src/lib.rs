@@ -2,11 +2,15 @@
 //!
 //! - `model`: the physics, knowing nothing of FMI;
 //! - `diagnostics`: signal processing on plain signals;
-//! - `fmi2`: the generic FMI 2.0 Co-Simulation layer (a model trait and a variable table);
-//! - `fmu`: GearDyn's variable table and the adapter between the two.
+//! - `fmu`: GearDyn's variable table and its adapter to the generic FMI layer (the `fmi-layer`
+//!   crate), which knows a model only through its trait and table.
 pub mod diagnostics;
-pub mod fmi2;
 pub mod fmu;
 pub mod model;
 
-export_fmi2!(crate::fmu::GearDynFmu);
+/// The generic FMI layer, re-exported for the tests and tools that drive GearDyn through it.
+pub use fmi_layer;
+
+// The FMU's C symbols, only in the shared library that fmu-build packs.
+#[cfg(feature = "fmi-export")]
+fmi_layer::export_fmi2!(crate::fmu::GearDynFmu);

@@ -2,13 +2,13 @@
 //! start values and the library's parameter checks must all agree with it.
 use std::collections::HashSet;
 
-use geardyn::fmi2::variables::interface_guid;
-use geardyn::fmi2::{CoSimulation, Value, Values};
+use geardyn::fmi_layer::table::interface_guid;
+use geardyn::fmi_layer::{CoSimulation, ModelError, Value, Values};
 use geardyn::fmu::{self, variables, GearDynFmu};
 use geardyn::model::parameters::check_ranges;
 use geardyn::model::{Inputs, Parameters};
 
-fn table() -> &'static geardyn::fmi2::VariableTable {
+fn table() -> &'static geardyn::fmi_layer::VariableTable {
     GearDynFmu::table()
 }
 
@@ -52,9 +52,15 @@ fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
     ] {
         assert!(names.contains(n), "{n} missing");
     }
-    // docs/model.md §8: 2 inputs; 12 + 14 + 11 + 6 parameters (with roughness_spline); 9
-    // calculated parameters; 29 outputs; §9: 2 parameters and 9 outputs of the online SA.
-    assert_eq!(vars.len(), 2 + 43 + 2 + 9 + 29 + 9);
+    // Every row comes from one of the definition lists, once: the two inputs, the parameters
+    // (with the SA's two), the calculated parameters, the outputs (with the SA's).
+    use geardyn::fmi_layer::Causality as C;
+    let count = |c: C| vars.iter().filter(|v| v.causality == c).count();
+    assert_eq!(count(C::Input), 2);
+    assert_eq!(count(C::Parameter), variables::parameters().len() + 2);
+    assert_eq!(count(C::CalculatedParameter), variables::calculated().len());
+    assert_eq!(count(C::Output), variables::outputs().len());
+    assert_eq!(vars.len(), 2 + variables::parameters().len() + 2 + variables::calculated().len() + variables::outputs().len());
 }
 
 #[test]
@@ -103,11 +109,14 @@ fn table_ranges_lie_inside_the_library_checks() {
 fn a_bad_combination_is_reported_by_the_model_with_the_variable_name() {
     let mut values = table().start_values();
     values.set(table().index("pinion.teeth"), Value::Integer(12));
+    // A typed error: the variable, its value and the allowed range, as the layer logs them.
     let e = GearDynFmu::build(&values).err().unwrap();
-    assert!(e.starts_with("pinion.teeth = 12") && e.contains("allowed"), "{e}");
+    assert!(matches!(&e, ModelError::OutOfRange { name, value, .. } if name == "pinion.teeth" && value == "12"), "{e:?}");
+    let text = e.to_string();
+    assert!(text.starts_with("pinion.teeth = 12") && text.contains("allowed"), "{text}");
     let mut values = table().start_values();
     values.set(table().index("fault.diameter"), Value::Real(9e-3));
-    assert!(GearDynFmu::build(&values).err().unwrap().starts_with("fault.diameter = 0.009"));
+    assert!(GearDynFmu::build(&values).err().unwrap().to_string().starts_with("fault.diameter = 0.009"));
 }
 
 #[test]
@@ -129,7 +138,7 @@ fn guid_follows_the_interface() {
     // Nor are start values: one binary serves case FMUs with other defaults (fmi2::start_file).
     let mut started: Vec<_> = vars.to_vec();
     let i = table().index("fault.diameter");
-    started[i].start = geardyn::fmi2::Start::Real(3e-3);
+    started[i].start = geardyn::fmi_layer::Start::Real(3e-3);
     assert_eq!(g, interface_guid(info, &started), "start values are not interface");
 }
 
@@ -174,15 +183,15 @@ fn contact_models_come_from_one_table_and_unknown_values_are_refused() {
     }
     // A value outside the table decodes to an error naming the variable, not to a default law.
     let mut values = table().start_values();
-    values.set(table().index("mesh.contact_model"), geardyn::fmi2::Value::Integer(3));
+    values.set(table().index("mesh.contact_model"), geardyn::fmi_layer::Value::Integer(3));
     let err = fmu::parameters_from(&values).unwrap_err().to_string();
     assert!(err.contains("mesh.contact_model = 3") && err.contains("1 = unilateral") && err.contains("2 = linear"), "{err}");
 }
 
 #[test]
 fn start_value_files_are_read_as_set_calls_would_check_them() {
-    use geardyn::fmi2::start_file::{parse, uri_to_path};
-    let enum_items = |t: &str| geardyn::fmi2::enum_items::<GearDynFmu>(t);
+    use geardyn::fmi_layer::start_file::{parse, uri_to_path};
+    let enum_items = |t: &str| geardyn::fmi_layer::enum_items::<GearDynFmu>(t);
     let ok = parse(
         table(),
         "# a case\nfault.diameter = 0.003\nmesh.contact_model = 2\nmesh.corner_contact = false\n\nseed = 7 # trailing\n",
@@ -213,7 +222,7 @@ fn start_value_files_are_read_as_set_calls_would_check_them() {
 #[test]
 fn a_case_description_changes_only_its_start_values() {
     let base = fmu::model_description();
-    let case = geardyn::fmi2::model_description_with::<GearDynFmu>(&[("fault.diameter", Value::Real(0.003))]).unwrap();
+    let case = geardyn::fmi_layer::fmi2::model_description_with::<GearDynFmu>(&[("fault.diameter", Value::Real(0.003))]).unwrap();
     let diff: Vec<(&str, &str)> = base.lines().zip(case.lines()).filter(|(a, b)| a != b).collect();
     assert_eq!(diff.len(), 1, "{diff:?}");
     assert!(diff[0].1.contains(r#"start="0.003""#), "{diff:?}");

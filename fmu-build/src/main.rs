@@ -1,7 +1,12 @@
-//! Builds the release cdylib and packs `target/fmu/GearDyn.fmu`:
-//! modelDescription.xml, binaries/linux64/GearDyn.so and documentation/index.html, with the
-//! set B start values beside it as `target/fmu/GearDyn_setB.json`.
+//! Builds each model's release cdylib and packs `target/fmu/GearDyn.fmu` and the rig's
+//! `Motor.fmu` and `Brake.fmu` (examples/rig): modelDescription.xml, binaries/linux64/<id>.so and
+//! documentation/index.html, with GearDyn's set B start values beside them as
+//! `target/fmu/GearDyn_setB.json`.
 //! Run: cargo run --release -p fmu-build
+//!
+//! A model crate is an rlib; its shared library is the same crate built with its `fmi-export`
+//! feature as a cdylib (`cargo rustc --crate-type cdylib`), so that this tool can link all three
+//! models' rlibs, for their model descriptions, without their C symbols clashing.
 //!
 //! `-- --case-fmu OUT.fmu --start-values FILE` packs the binary of target/fmu/GearDyn.fmu (built
 //! before) as a case FMU: the file's `name = value` start values become the defaults of its
@@ -78,20 +83,50 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
 }
 
-/// Builds the release cdylib (stripped: the release profile keeps no debug info) and returns it.
-fn build_binary() -> Result<Vec<u8>, String> {
+/// One FMU this tool packs.
+struct Model {
+    identifier: &'static str,
+    package: &'static str,
+    model_description: fn() -> String,
+    documentation: fn() -> String,
+}
+
+const MODELS: &[Model] = &[
+    Model {
+        identifier: "GearDyn",
+        package: "geardyn",
+        model_description: geardyn::fmu::model_description,
+        documentation: geardyn::fmu::documentation,
+    },
+    Model {
+        identifier: "Motor",
+        package: "rig-motor",
+        model_description: rig_motor::model_description,
+        documentation: rig_motor::documentation,
+    },
+    Model {
+        identifier: "Brake",
+        package: "rig-brake",
+        model_description: rig_brake::model_description,
+        documentation: rig_brake::documentation,
+    },
+];
+
+/// Builds a model's release cdylib with its C exports (stripped: the release profile keeps no
+/// debug info) and returns it.
+fn build_binary(m: &Model) -> Result<Vec<u8>, String> {
     let root = root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("fmu-build: building the release cdylib");
+    eprintln!("fmu-build: building the release cdylib of {}", m.identifier);
     let status = Command::new(&cargo)
-        .args(["build", "--release", "--lib", "-p", "geardyn"])
+        .args(["rustc", "--release", "--lib", "-q", "-p", m.package, "--features", "fmi-export", "--crate-type", "cdylib"])
         .current_dir(&root)
         .status()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err("cargo build of the cdylib failed".into());
+        return Err(format!("cargo build of the {} cdylib failed", m.identifier));
     }
-    let so = target_dir().join("release").join("libgeardyn.so");
+    let so = target_dir().join("release").join(format!("lib{}.so", m.package.replace('-', "_")));
     std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))
 }
 
@@ -101,19 +136,19 @@ fn target_dir() -> PathBuf {
 
 /// Writes an FMU archive: the XML (checked first), the binary, the documentation and, for a case
 /// FMU, its start values as a resource.
-fn pack(path: &Path, xml: &str, binary: &[u8], start_values: Option<&str>) -> Result<usize, String> {
+fn pack(m: &Model, path: &Path, xml: &str, binary: &[u8], start_values: Option<&str>) -> Result<usize, String> {
     let n = check_model_description(xml)?;
     let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
-    let docs = geardyn::fmu::documentation();
+    let docs = (m.documentation)();
     let mut entries: Vec<(String, &[u8])> = vec![
         ("modelDescription.xml".into(), xml.as_bytes()),
-        ("binaries/linux64/GearDyn.so".into(), binary),
+        (format!("binaries/linux64/{}.so", m.identifier), binary),
         ("documentation/index.html".into(), docs.as_bytes()),
     ];
     if let Some(text) = start_values {
-        entries.push((format!("resources/{}", geardyn::fmi2::start_file::FILE), text.as_bytes()));
+        entries.push((format!("resources/{}", geardyn::fmi_layer::start_file::FILE), text.as_bytes()));
     }
     for (name, data) in entries {
         zip.start_file(name, opts).map_err(|e| e.to_string())?;
@@ -124,7 +159,6 @@ fn pack(path: &Path, xml: &str, binary: &[u8], start_values: Option<&str>) -> Re
 }
 
 fn run() -> Result<PathBuf, String> {
-    let binary = build_binary()?;
     let xml = geardyn::fmu::model_description();
     let checked_in = root().join("modelDescription").join("modelDescription.xml");
     if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
@@ -135,24 +169,56 @@ fn run() -> Result<PathBuf, String> {
     }
     let out_dir = target_dir().join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
-    let fmu_path = out_dir.join("GearDyn.fmu");
-    let n = pack(&fmu_path, &xml, &binary, None)?;
+    for m in MODELS {
+        let binary = build_binary(m)?;
+        let fmu_path = out_dir.join(format!("{}.fmu", m.identifier));
+        let n = pack(m, &fmu_path, &(m.model_description)(), &binary, None)?;
+        let size = std::fs::metadata(&fmu_path).map(|m| m.len()).unwrap_or(0);
+        eprintln!("fmu-build: {n} variables; wrote {} ({:.2} MB)", fmu_path.display(), size as f64 * 1e-6);
+    }
     let set_b = out_dir.join("GearDyn_setB.json");
     std::fs::write(&set_b, geardyn::fmu::set_b_json()).map_err(|e| e.to_string())?;
-    let size = std::fs::metadata(&fmu_path).map(|m| m.len()).unwrap_or(0);
-    eprintln!("fmu-build: {n} variables; wrote {} ({:.2} MB) and {}", fmu_path.display(), size as f64 * 1e-6, set_b.display());
-    Ok(fmu_path)
+    eprintln!("fmu-build: wrote {}", set_b.display());
+    let ssp = pack_rig(&out_dir)?;
+    eprintln!("fmu-build: wrote {}", ssp.display());
+    Ok(out_dir.join("GearDyn.fmu"))
+}
+
+/// The test rig as an SSP (examples/rig/rig.ssp): examples/rig/SystemStructure.ssd with Motor.fmu,
+/// Brake.fmu and GearDyn_rig.fmu (GearDyn with the rig's start inputs) as its resources.
+fn pack_rig(out_dir: &Path) -> Result<PathBuf, String> {
+    let rig = root().join("examples").join("rig");
+    let gearbox = out_dir.join("GearDyn_rig.fmu");
+    case_fmu(&gearbox, &rig.join("GearDyn_rig_start_values.txt"))?;
+    let ssd = std::fs::read(rig.join("SystemStructure.ssd")).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+    let path = rig.join("rig.ssp");
+    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    let mut entries = vec![("SystemStructure.ssd".to_string(), ssd)];
+    for name in ["Motor.fmu", "Brake.fmu", "GearDyn_rig.fmu"] {
+        let bytes = std::fs::read(out_dir.join(name)).map_err(|e| format!("{name}: {e}"))?;
+        entries.push((format!("resources/{name}"), bytes));
+    }
+    for (name, data) in entries {
+        // FMUs are zip archives already: stored, not compressed twice.
+        let o = if name.ends_with(".fmu") { opts.compression_method(zip::CompressionMethod::Stored) } else { opts };
+        zip.start_file(name, o).map_err(|e| e.to_string())?;
+        zip.write_all(&data).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(path)
 }
 
 /// A case FMU: the same binary with other start values (see the module comment).
 fn case_fmu(out: &Path, start_values: &Path) -> Result<PathBuf, String> {
-    use geardyn::fmi2::{start_file, CoSimulation};
+    use geardyn::fmi_layer::{start_file, CoSimulation};
     use geardyn::fmu::GearDynFmu;
     let text = std::fs::read_to_string(start_values).map_err(|e| format!("{}: {e}", start_values.display()))?;
     let table = GearDynFmu::table();
-    let parsed = start_file::parse(table, &text, &|t| geardyn::fmi2::enum_items::<GearDynFmu>(t))?;
-    let pairs: Vec<(&str, geardyn::fmi2::Value)> = parsed.into_iter().map(|(i, v)| (table.vars[i].name, v)).collect();
-    let xml = geardyn::fmi2::model_description_with::<GearDynFmu>(&pairs)?;
+    let parsed = start_file::parse(table, &text, &|t| geardyn::fmi_layer::enum_items::<GearDynFmu>(t))?;
+    let pairs: Vec<(&str, geardyn::fmi_layer::Value)> = parsed.into_iter().map(|(i, v)| (table.vars[i].name, v)).collect();
+    let xml = geardyn::fmi_layer::fmi2::model_description_with::<GearDynFmu>(&pairs)?;
     // The very binary of GearDyn.fmu, so every case runs the code the main FMU ships.
     let main = target_dir().join("fmu").join("GearDyn.fmu");
     let archive = std::fs::File::open(&main).map_err(|e| format!("{}: {e} (run fmu-build first)", main.display()))?;
@@ -163,7 +229,7 @@ fn case_fmu(out: &Path, start_values: &Path) -> Result<PathBuf, String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     }
-    pack(out, &xml, &binary, Some(&start_file::render(&pairs)))?;
+    pack(&MODELS[0], out, &xml, &binary, Some(&start_file::render(&pairs)))?;
     Ok(out.to_path_buf())
 }
 

@@ -6,9 +6,9 @@ pub mod variables;
 use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::{indicators, Indicators, OnlineSynchronousAverage};
-use crate::fmi2::global::Global;
-use crate::fmi2::{CoSimulation, ModelInfo, Value, Values, VariableTable};
 use crate::model::{ContactModel, Inputs, ParameterError, Parameters, Simulation, State};
+use fmi_layer::global::Global;
+use fmi_layer::{CoSimulation, ModelError, ModelInfo, Value, Values, VariableTable};
 use variables::{ParamKind, ReadKind};
 
 pub struct GearDynFmu {
@@ -108,6 +108,11 @@ pub fn set_b_json() -> String {
     format!("{{\n{}\n}}\n", items.join(",\n"))
 }
 
+/// A refused parameter keeps its name, value and allowed range for the layer's message.
+fn model_error(e: ParameterError) -> ModelError {
+    ModelError::OutOfRange { name: e.name, value: e.value.to_string(), allowed: e.allowed, reason: e.reason }
+}
+
 impl CoSimulation for GearDynFmu {
     type Snapshot = Snapshot;
 
@@ -119,9 +124,8 @@ impl CoSimulation for GearDynFmu {
         TABLE.get_or_init(|| VariableTable::owning(variables::rows()))
     }
 
-    fn build(values: &Values) -> Result<Self, String> {
-        let sim =
-            Simulation::with_inputs(parameters_from(values).map_err(|e| e.to_string())?, inputs_from(values)).map_err(|e| e.to_string())?;
+    fn build(values: &Values) -> Result<Self, ModelError> {
+        let sim = Simulation::with_inputs(parameters_from(values).map_err(model_error)?, inputs_from(values)).map_err(model_error)?;
         let ix = indices();
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
         Ok(GearDynFmu { sim, sa, indicators: Indicators::default() })
@@ -142,10 +146,12 @@ impl CoSimulation for GearDynFmu {
         }
     }
 
-    fn do_step(&mut self, h: f64, values: &Values) -> Result<(), String> {
+    fn do_step(&mut self, h: f64, values: &Values) -> Result<(), ModelError> {
         let before = self.sa.revolutions();
         let sa = &mut self.sa;
-        self.sim.advance_observed(h, inputs_from(values), |t, angle, acc| sa.push(t, angle, acc)).map_err(|e| e.to_string())?;
+        self.sim
+            .advance_observed(h, inputs_from(values), |t, angle, acc| sa.push(t, angle, acc))
+            .map_err(|e| ModelError::StepFailed(e.to_string()))?;
         // Indicators change only with a new whole revolution: computed once per revolution.
         if self.sa.revolutions() != before {
             if let Some(avg) = self.sa.average() {
@@ -167,14 +173,14 @@ impl CoSimulation for GearDynFmu {
         }
     }
 
-    fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+    fn restore(&mut self, s: &Snapshot) -> Result<(), ModelError> {
         // A state from bytes may be corrupt or crafted: check it all before changing anything.
-        self.sim.check_state(&s.sim)?;
-        s.sa.check(self.sa.points())?;
+        self.sim.check_state(&s.sim).map_err(ModelError::BadState)?;
+        s.sa.check(self.sa.points()).map_err(ModelError::BadState)?;
         let i = &s.indicators;
         for (name, x) in [("sa.rms", i.rms), ("sa.kurtosis", i.kurtosis), ("sa.crest_factor", i.crest_factor), ("sa.fm4", i.fm4)] {
             if !x.is_finite() {
-                return Err(format!("{name} = {x} in the state is not finite"));
+                return Err(ModelError::BadState(format!("{name} = {x} in the state is not finite")));
             }
         }
         self.sim.set_state(s.sim);
@@ -186,7 +192,7 @@ impl CoSimulation for GearDynFmu {
 
 /// modelDescription.xml of GearDyn, as checked in under `modelDescription/`.
 pub fn model_description() -> String {
-    crate::fmi2::model_description::<GearDynFmu>()
+    fmi_layer::fmi2::model_description::<GearDynFmu>()
 }
 
 /// The FMU's documentation page (documentation/index.html).
@@ -195,5 +201,5 @@ pub fn documentation() -> String {
                  set B (17/38, module 3 mm, DIN 7) ships as <code>GearDyn_setB.json</code> beside the FMU. \
                  All values in SI units; display units in brackets. Parameters are fixed: set them before \
                  fmi2ExitInitializationMode. Inputs are held constant over a communication step.</p>";
-    crate::fmi2::variables::documentation_html(&variables::INFO, GearDynFmu::table().vars, intro)
+    fmi_layer::documentation::<GearDynFmu>(intro)
 }

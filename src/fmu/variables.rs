@@ -3,10 +3,10 @@
 //! `Parameters::set_a()` and `Inputs::default()`, so the FMU's defaults are the library's.
 
 use crate::diagnostics::Indicators;
-use crate::fmi2::{Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
 use crate::model::parameters::{CONTACT_MODELS, CONTACT_MODEL_ITEMS};
 use crate::model::simulation::Outputs;
 use crate::model::{Inputs, Parameters, Simulation};
+use fmi_layer::{Capabilities, Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
 
 /// A parameter: its row and how it maps onto `Parameters`.
 pub struct Param {
@@ -323,6 +323,7 @@ pub fn outputs() -> Vec<Reading> {
         out!("gear.speed", 225, Some("rad/s"), Some("rpm"), "gear speed", |o| o.gear_speed),
         out!("brake.speed", 226, Some("rad/s"), Some("rpm"), "brake speed", |o| o.brake_speed),
         out!("motor.torque", 227, Some("N.m"), None, "torque the motor delivers to the input shaft", |o| o.motor_torque),
+        out!("damping.power", 229, Some("W"), None, "power dissipated by the modal damping", |o| o.damping_power),
         Reading {
             name: "sa.revolutions",
             vr: 230,
@@ -356,6 +357,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "Pa", kg: 1, m: -1, s: -2, rad: 0, display: &[("GPa", 1e-9)] },
     Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0, display: &[("ms", 1e3), ("us", 1e6)] },
     Unit { name: "Hz", kg: 0, m: 0, s: -1, rad: 0, display: &[] },
+    Unit { name: "W", kg: 1, m: 2, s: -3, rad: 0, display: &[("kW", 1e-3)] },
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -373,6 +375,8 @@ pub static INFO: ModelInfo = ModelInfo {
     ],
     units: UNITS,
     enum_types: &[EnumType { name: "ContactModel", items: &CONTACT_MODEL_ITEMS }],
+    capabilities: Capabilities::ALL,
+    state_magic: *b"GDFMUST\0",
 };
 
 /// The table rows: inputs, parameters, calculated parameters, outputs.

@@ -67,6 +67,10 @@ pub struct Outputs {
     pub brake_speed: f64,
     /// Torque the motor delivers to the input shaft (spring torque at the flange), N m.
     pub motor_torque: f64,
+    /// Power the modal damping dissipates, W: the sum over modes of 2 zeta omega (d eta/dt)^2
+    /// (mass-normalised modes). With the motor's and the brake's power it closes the energy
+    /// balance of a co-simulated rig (docs/model.md §6).
+    pub damping_power: f64,
 }
 
 /// Errors while advancing.
@@ -1014,6 +1018,12 @@ impl Simulation {
             gear_speed: st.inputs.motor_speed * self.ratio + v(GEAR_ROT),
             brake_speed: st.inputs.motor_speed * self.ratio + v(BRAKE_ROT),
             motor_torque: -p.pinion.shaft_stiffness * q(PINION_ROT),
+            damping_power: self
+                .modes
+                .iter()
+                .zip(&st.eta_dot)
+                .map(|(&i, v)| 2.0 * self.system.damping_ratio * self.system.omega[i] * v * v)
+                .sum(),
         }
     }
 

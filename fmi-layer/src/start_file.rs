@@ -4,7 +4,7 @@
 //! both, and the instance takes them as its defaults (also for fmi2Reset). The interface GUID
 //! leaves start values out for the same reason.
 
-use super::{Causality, Value, Values, VarType, Variable, VariableTable};
+use crate::table::{Causality, Value, Values, VarType, Variable, VariableTable};
 use std::path::PathBuf;
 
 /// The file's name inside `resources/`.

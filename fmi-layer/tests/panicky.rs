@@ -3,10 +3,10 @@
 use std::ffi::c_void;
 use std::sync::{Mutex, OnceLock};
 
-use geardyn::fmi2::instance::{self as imp, with_instance, ERROR, OK};
-use geardyn::fmi2::state_machine::{Function as F, State};
-use geardyn::fmi2::sys::*;
-use geardyn::fmi2::*;
+use fmi_layer::fmi2::instance::{self as imp, with_instance, ERROR, OK};
+use fmi_layer::fmi2::state_machine::{Function as F, State};
+use fmi_layer::fmi2::sys::*;
+use fmi_layer::*;
 use serde::{Deserialize, Serialize};
 
 static LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
@@ -51,6 +51,8 @@ static INFO: ModelInfo = ModelInfo {
     log_categories: &[("logStatusError", "errors"), ("logAll", "all")],
     units: &[],
     enum_types: &[],
+    capabilities: Capabilities::ALL,
+    state_magic: *b"PANICKY\0",
 };
 
 static VARS: [Variable; 3] = [
@@ -104,14 +106,14 @@ impl CoSimulation for Panicky {
         static T: OnceLock<VariableTable> = OnceLock::new();
         T.get_or_init(|| VariableTable::new(&VARS))
     }
-    fn build(_: &Values) -> Result<Self, String> {
+    fn build(_: &Values) -> Result<Self, ModelError> {
         BUILDS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         Ok(Panicky { y: 0.0 })
     }
     fn publish(&self, v: &mut Values) {
         v.set(2, Value::Real(self.y));
     }
-    fn do_step(&mut self, h: f64, v: &Values) -> Result<(), String> {
+    fn do_step(&mut self, h: f64, v: &Values) -> Result<(), ModelError> {
         let u = v.real(0);
         if u > 1.0 {
             let empty: Vec<f64> = Vec::new();
@@ -123,7 +125,7 @@ impl CoSimulation for Panicky {
     fn snapshot(&self) -> Snap {
         Snap(self.y)
     }
-    fn restore(&mut self, s: &Snap) -> Result<(), String> {
+    fn restore(&mut self, s: &Snap) -> Result<(), ModelError> {
         self.y = s.0;
         Ok(())
     }
@@ -132,7 +134,7 @@ impl CoSimulation for Panicky {
 fn instantiate() -> fmi2Component {
     let _ = log::set_logger(&Capture).map(|_| log::set_max_level(log::LevelFilter::Trace));
     let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
-        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+        logger: Some(fmi_layer::fmi2::sys::logger::callback_logger_handler),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
@@ -230,20 +232,20 @@ fn restoring_a_state_rebuilds_the_model_only_when_its_parameters_differ() {
 fn a_caught_panic_is_logged_with_its_place_and_printed_nowhere() {
     // Run in a child process (this test binary again), so that its stderr can be read: with
     // RUST_BACKTRACE set, an unsilenced panic would print a message and a backtrace there.
-    if std::env::var("GEARDYN_PANIC_CHILD").is_ok() {
+    if std::env::var("FMI_LAYER_PANIC_CHILD").is_ok() {
         let c = instantiate();
         initialise(c);
         assert_eq!(call(c, F::Set, |i| imp::set_real(i, &[1], &[5.0])), OK);
         assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), ERROR);
         let log = logged();
-        assert!(log.contains("caught panic: panicked at") && log.contains("fmi_layer.rs") && log.contains("index out of bounds"), "{log}");
+        assert!(log.contains("caught panic: panicked at") && log.contains("panicky.rs") && log.contains("index out of bounds"), "{log}");
         println!("CHILD-OK");
         return;
     }
     let exe = std::env::current_exe().unwrap();
     let out = std::process::Command::new(exe)
         .args(["--exact", "a_caught_panic_is_logged_with_its_place_and_printed_nowhere", "--nocapture", "--test-threads=1"])
-        .env("GEARDYN_PANIC_CHILD", "1")
+        .env("FMI_LAYER_PANIC_CHILD", "1")
         .env("RUST_BACKTRACE", "1")
         .output()
         .unwrap();

@@ -21,8 +21,8 @@ macro_rules! export_fmi2 {
             extern "C" fn unload_globals() {
                 $crate::fmi2::instance::guarded((), || {
                     // SAFETY: the library is going away; no FMI call runs or follows.
-                    unsafe { <M as $crate::fmi2::CoSimulation>::unload() };
-                    $crate::fmi2::panic::uninstall();
+                    unsafe { <M as $crate::CoSimulation>::unload() };
+                    $crate::panic::uninstall();
                 })
             }
 
@@ -144,6 +144,9 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
                 with_instance::<M>(c, "fmi2SerializedFMUstateSize", F::FmuState, |i| {
+                    if let Err(s) = imp::require_serialize(i, "fmi2SerializedFMUstateSize") {
+                        return s;
+                    }
                     if size.is_null() {
                         return i.null_argument("fmi2SerializedFMUstateSize");
                     }
@@ -161,8 +164,12 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
-                // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
-                with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| match unsafe { imp::serialize::<M>(s) } {
+                with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| {
+                    if let Err(s) = imp::require_serialize(i, "fmi2SerializeFMUstate") {
+                        return s;
+                    }
+                    // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
+                    match unsafe { imp::serialize::<M>(s) } {
                     Ok(b) if b.len() <= size && !buf.is_null() => {
                         // SAFETY: `buf` is non-NULL with room for `size` >= b.len() bytes (the match guard), and the importer's buffer cannot overlap our freshly allocated one.
                         unsafe { std::ptr::copy_nonoverlapping(b.as_ptr() as *const fmi2Byte, buf, b.len()) };
@@ -170,12 +177,15 @@ macro_rules! export_fmi2 {
                     }
                     Ok(b) => i.report("fmi2SerializeFMUstate", &format!("buffer of {size} bytes is too small: {} needed", b.len())),
                     Err(e) => i.report("fmi2SerializeFMUstate", &e),
-                })
+                }})
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
                 with_instance::<M>(c, "fmi2DeSerializeFMUstate", F::FmuState, |i| {
+                    if let Err(s) = imp::require_serialize(i, "fmi2DeSerializeFMUstate") {
+                        return s;
+                    }
                     // SAFETY: `buf` holds `size` bytes (size = 0 may be NULL), as fmi2DeSerializeFMUstate defines.
                     let Some(bytes) = (unsafe { imp::slice(buf as *const u8, size) }) else { return i.null_argument("fmi2DeSerializeFMUstate") };
                     if s.is_null() {

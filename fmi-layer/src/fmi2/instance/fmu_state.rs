@@ -1,0 +1,181 @@
+//! FMU states: get, set and free (owned by the instance until freed), and their serialisation
+//! with the model's magic and the interface GUID (`crate::state`). Every state is checked against
+//! the table before anything is restored: bytes may be corrupt or crafted.
+
+use fmi_sys::fmi2::*;
+
+use super::{parameter_values, settable_values, Instance, Saved, OK};
+use crate::model::CoSimulation;
+use crate::table::{Causality, Value, VarType};
+
+/// # Safety
+/// `out` is NULL or points to an fmi2FMUstate slot holding NULL or a state of this instance.
+pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut fmi2FMUstate) -> fmi2Status {
+    if let Err(s) = inst.require("fmi2GetFMUstate", M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
+        return s;
+    }
+    if out.is_null() {
+        return inst.error("fmi2GetFMUstate: FMUstate pointer is NULL");
+    }
+    let saved = Saved {
+        state: inst.state,
+        values: inst.values.clone(),
+        time: inst.time,
+        start_time: inst.start_time,
+        stop_time: inst.stop_time,
+        model: inst.model.as_ref().map(|m| m.snapshot()),
+    };
+    // SAFETY: `out` points to the importer's fmi2FMUstate slot.
+    unsafe {
+        if (*out).is_null() {
+            *out = inst.own_state(saved);
+        } else {
+            // A state handed back for reuse is overwritten in place.
+            *((*out) as *mut Saved<M::Snapshot>) = saved;
+        }
+    }
+    OK
+}
+
+/// # Safety
+/// `s` is NULL or a state returned by `get_fmu_state` or `deserialize` for this model, not freed.
+pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUstate) -> fmi2Status {
+    if let Err(s) = inst.require("fmi2SetFMUstate", M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
+        return s;
+    }
+    if s.is_null() {
+        return inst.error("fmi2SetFMUstate: FMUstate is NULL");
+    }
+    // SAFETY: `s` is non-NULL (checked above) and a state this library allocated for this or
+    // another live instance of this FMU and not freed (masters may hand one instance's state to
+    // another).
+    let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
+    if let Err(e) = check_saved::<M>(&saved) {
+        return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+    }
+    match &saved.model {
+        // A state taken before the model existed restores exactly that: no model, so the next
+        // exit from initialisation builds the start from the restored values.
+        None => {
+            inst.model = None;
+            inst.built_from = None;
+            inst.built_inputs = None;
+            inst.values = saved.values.clone();
+        }
+        Some(snap) => {
+            // Reuse the model when the state's parameters are the current model's; else build one
+            // aside. Either way the snapshot is checked before anything changes.
+            let params = parameter_values::<M>(&saved.values);
+            let reuse = inst.model.is_some() && inst.built_from.as_ref() == Some(&params);
+            if reuse {
+                if let Err(e) = inst.model.as_mut().map_or(Ok(()), |m| m.restore(snap)) {
+                    return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+                }
+            } else {
+                let mut model = match M::build(&saved.values) {
+                    Ok(m) => m,
+                    Err(e) => return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored")),
+                };
+                if let Err(e) = model.restore(snap) {
+                    return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+                }
+                inst.model = Some(model);
+                inst.built_from = Some(params);
+            }
+            inst.built_inputs = Some(settable_values::<M>(&saved.values));
+            inst.values = saved.values.clone();
+            if let Some(m) = inst.model.as_ref() {
+                m.publish(&mut inst.values);
+            }
+        }
+    }
+    inst.state = saved.state;
+    inst.time = saved.time;
+    inst.start_time = saved.start_time;
+    inst.stop_time = saved.stop_time;
+    OK
+}
+
+/// # Safety
+/// `s` is NULL or points to a slot holding NULL or a state of this model.
+pub unsafe fn free_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
+    if let Err(s) = inst.require("fmi2FreeFMUstate", M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
+        return s;
+    }
+    if s.is_null() {
+        return OK;
+    }
+    // SAFETY: the importer's slot; a non-NULL entry is a state of this instance, freed once.
+    unsafe {
+        if !(*s).is_null() {
+            let p = *s as usize;
+            let Some(k) = inst.states.iter().position(|&q| q == p) else {
+                return inst.error("fmi2FreeFMUstate: not a state of this instance (or freed already)");
+            };
+            inst.states.swap_remove(k);
+            drop(Box::from_raw(p as *mut Saved<M::Snapshot>));
+            *s = std::ptr::null_mut();
+        }
+    }
+    OK
+}
+
+/// # Safety
+/// `s` is NULL or a state of this model, not freed.
+pub unsafe fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, String> {
+    if s.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    // SAFETY: a state this library allocated.
+    let saved = unsafe { &*(s as *const Saved<M::Snapshot>) };
+    let info = M::info();
+    crate::state::encode(&info.state_magic, &crate::guid::<M>(), saved)
+}
+
+/// Every value of a state against its variable's type and declared range, and the FMI facts
+/// against themselves, before anything is restored.
+fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String> {
+    let table = M::table();
+    if saved.values.0.len() != table.vars.len() {
+        return Err(format!("the state holds {} values, the FMU has {} variables", saved.values.0.len(), table.vars.len()));
+    }
+    for (v, x) in table.vars.iter().zip(&saved.values.0) {
+        let num = match (v.ty, x) {
+            (VarType::Real, Value::Real(r)) => Some(*r),
+            (VarType::Integer | VarType::Enumeration(_), Value::Integer(i)) => Some(*i as f64),
+            (VarType::Boolean, Value::Boolean(_)) | (VarType::String, Value::String(_)) => None,
+            _ => return Err(format!("{} has the wrong type in the state", v.name)),
+        };
+        if let Some(x) = num {
+            if matches!(v.causality, Causality::Parameter | Causality::Input)
+                && (!x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m))
+            {
+                return Err(format!("{} = {x:?} in the state is out of range: allowed {}", v.name, v.range_text()));
+            }
+            if !x.is_finite() {
+                return Err(format!("{} = {x:?} in the state is not finite", v.name));
+            }
+        }
+    }
+    let finite = saved.time.is_finite() && saved.start_time.is_finite() && saved.stop_time.is_none_or(|t| t.is_finite());
+    if !finite || saved.time < saved.start_time || saved.stop_time.is_some_and(|t| t < saved.start_time) {
+        return Err(format!(
+            "times in the state are inconsistent (start {}, time {}, stop {:?})",
+            saved.start_time, saved.time, saved.stop_time
+        ));
+    }
+    Ok(())
+}
+
+pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, String> {
+    let info = M::info();
+    let saved: Saved<M::Snapshot> = crate::state::decode(&info.state_magic, &crate::guid::<M>(), info.model_identifier, bytes)?;
+    check_saved::<M>(&saved)?;
+    Ok(saved)
+}
+
+/// Refuse the serialisation calls of a model that does not declare canSerializeFMUstate.
+pub fn require_serialize<M: CoSimulation>(inst: &Instance<M>, func: &str) -> Result<(), fmi2Status> {
+    let caps = M::info().capabilities;
+    inst.require(func, caps.get_set_state && caps.serialize_state, "canSerializeFMUstate")
+}

@@ -1,0 +1,275 @@
+//! The variable table: one row per variable, the single source of truth for value references,
+//! the model description, the get/set code and the range checks. Version-neutral and generic: a
+//! model hands in its rows; nothing here knows what the variables mean.
+
+use std::collections::HashMap;
+use std::fmt::Write;
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::ModelInfo;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    /// An Integer-valued enumeration of the named type.
+    Enumeration(&'static str),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    None,
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(&'static str),
+}
+
+/// One row of the table: everything the XML, the get/set code and the checks need.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub start: Start,
+    pub unit: Option<&'static str>,
+    pub display_unit: Option<&'static str>,
+    /// Inclusive range; None is unbounded.
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+}
+
+impl Variable {
+    /// `initial` attribute (FMI 2.0 §2.2.7 table of allowed combinations): none for inputs,
+    /// which must not carry one.
+    pub fn initial(&self) -> Option<&'static str> {
+        match self.causality {
+            Causality::Parameter => Some("exact"),
+            Causality::Input => None,
+            Causality::CalculatedParameter | Causality::Output => Some("calculated"),
+        }
+    }
+
+    /// A Real variable (unit "" for none), fixed if a parameter and continuous otherwise, without a
+    /// display unit or range (add them with `display` and `range`): short rows for small models.
+    pub const fn real(
+        name: &'static str,
+        vr: u32,
+        causality: Causality,
+        start: Start,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Self {
+        let variability = match causality {
+            Causality::Parameter | Causality::CalculatedParameter => Variability::Fixed,
+            Causality::Input | Causality::Output => Variability::Continuous,
+        };
+        Variable {
+            name,
+            vr,
+            ty: VarType::Real,
+            causality,
+            variability,
+            start,
+            unit: if unit.is_empty() { None } else { Some(unit) },
+            display_unit: None,
+            min: None,
+            max: None,
+            description,
+        }
+    }
+    pub const fn display(mut self, unit: &'static str) -> Self {
+        self.display_unit = Some(unit);
+        self
+    }
+    pub const fn range(mut self, min: f64, max: f64) -> Self {
+        self.min = Some(min);
+        self.max = Some(max);
+        self
+    }
+
+    /// The allowed range as people read it, e.g. `[1, 12]`.
+    pub fn range_text(&self) -> String {
+        let f = |x: Option<f64>, inf: &str| x.map_or(inf.to_string(), |v| format!("{v}"));
+        format!("[{}, {}]", f(self.min, "-inf"), f(self.max, "inf"))
+    }
+}
+
+/// A unit with SI base exponents (kg, m, s, rad) and display units `(name, factor)`:
+/// display value = factor x value.
+#[derive(Clone, Copy, Debug)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+    pub display: &'static [(&'static str, f64)],
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub items: &'static [(&'static str, i32, &'static str)],
+}
+
+/// GUID from everything in the interface but the descriptions and the start values (two FNV-1a
+/// 64-bit hashes), so it changes whenever the interface does, and only then. Start values are
+/// left out so that one binary serves FMUs with other defaults (see `start_file`).
+pub fn interface_guid(info: &ModelInfo, vars: &[Variable]) -> String {
+    let mut text = String::new();
+    let _ = write!(text, "{}|{}|", info.model_name, info.model_identifier);
+    for v in vars {
+        let _ = write!(
+            text,
+            "{}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?};",
+            v.name, v.vr, v.ty, v.causality, v.variability, v.unit, v.display_unit, v.min, v.max
+        );
+    }
+    for e in info.enum_types {
+        let _ = write!(text, "{}{:?};", e.name, e.items.iter().map(|i| (i.0, i.1)).collect::<Vec<_>>());
+    }
+    let fnv = |seed: u64| text.bytes().fold(seed, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3));
+    let (a, b) = (fnv(0xcbf29ce484222325), fnv(0x84222325cbf29ce4));
+    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
+}
+
+pub(crate) fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// Shortest text that reads back to the same f64.
+pub(crate) fn num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// A variable's current value, in the table's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// The table with its lookups.
+pub struct VariableTable {
+    pub vars: &'static [Variable],
+    by_vr: HashMap<u32, usize>,
+    by_name: HashMap<&'static str, usize>,
+    /// Rows this table owns (built at run time): freed when the table is dropped at unload.
+    owned: Option<*mut [Variable]>,
+}
+
+// SAFETY: `owned` only records the allocation behind `vars` for Drop; the rows are never
+// mutated through it, so sharing the table across threads is as safe as sharing `vars`.
+unsafe impl Send for VariableTable {}
+unsafe impl Sync for VariableTable {}
+
+impl VariableTable {
+    pub fn new(vars: &'static [Variable]) -> Self {
+        let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
+        let by_name = vars.iter().enumerate().map(|(i, v)| (v.name, i)).collect();
+        VariableTable { vars, by_vr, by_name, owned: None }
+    }
+
+    /// A table of rows built at run time; they live as long as the table (a `Global`, freed at
+    /// unload).
+    pub fn owning(rows: Vec<Variable>) -> Self {
+        let raw = Box::into_raw(rows.into_boxed_slice());
+        // SAFETY: the rows stay allocated until Drop, and the table lives in a Global that is
+        // freed only when the library unloads, after which nothing uses `vars`.
+        // SAFETY: `raw` came from Box::into_raw just above and is freed only by Drop.
+        let mut t = Self::new(unsafe { &*raw });
+        t.owned = Some(raw);
+        t
+    }
+    pub fn index_of_vr(&self, vr: u32) -> Option<usize> {
+        // (lookups by value reference)
+        self.by_vr.get(&vr).copied()
+    }
+    /// Index by name, None when no variable has it.
+    pub fn lookup(&self, name: &str) -> Option<usize> {
+        self.by_name.get(name).copied()
+    }
+    /// Index by name; panics on a name not in the table (a programming error, caught in tests).
+    pub fn index(&self, name: &str) -> usize {
+        *self.by_name.get(name).unwrap_or_else(|| panic!("no variable named {name}"))
+    }
+    pub fn start_values(&self) -> Values {
+        Values(
+            self.vars
+                .iter()
+                .map(|v| match (v.ty, v.start) {
+                    (_, Start::Real(x)) => Value::Real(x),
+                    (_, Start::Integer(x)) => Value::Integer(x),
+                    (_, Start::Boolean(x)) => Value::Boolean(x),
+                    (_, Start::String(x)) => Value::String(x.to_string()),
+                    (VarType::Real, Start::None) => Value::Real(0.0),
+                    (VarType::Integer | VarType::Enumeration(_), Start::None) => Value::Integer(0),
+                    (VarType::Boolean, Start::None) => Value::Boolean(false),
+                    (VarType::String, Start::None) => Value::String(String::new()),
+                })
+                .collect(),
+        )
+    }
+}
+
+impl Drop for VariableTable {
+    fn drop(&mut self) {
+        if let Some(raw) = self.owned.take() {
+            // SAFETY: the allocation from `owning`, freed once; the table and so `vars` go with it.
+            drop(unsafe { Box::from_raw(raw) });
+        }
+    }
+}
+
+/// All current values, indexed like the table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values(pub Vec<Value>);
+
+impl Values {
+    pub fn real(&self, i: usize) -> f64 {
+        match &self.0[i] {
+            Value::Real(x) => *x,
+            v => panic!("variable {i} is not Real: {v:?}"),
+        }
+    }
+    pub fn integer(&self, i: usize) -> i32 {
+        match &self.0[i] {
+            Value::Integer(x) => *x,
+            v => panic!("variable {i} is not Integer: {v:?}"),
+        }
+    }
+    pub fn boolean(&self, i: usize) -> bool {
+        match &self.0[i] {
+            Value::Boolean(x) => *x,
+            v => panic!("variable {i} is not Boolean: {v:?}"),
+        }
+    }
+    pub fn set(&mut self, i: usize, v: Value) {
+        self.0[i] = v;
+    }
+}

@@ -1,0 +1,107 @@
+//! The variable table and what is written from it: lookups, start values, the interface GUID,
+//! modelDescription.xml as an XML reader sees it, the documentation page and the start file.
+mod common;
+
+use common::*;
+use fmi_layer::table::interface_guid;
+use fmi_layer::*;
+use quick_xml::events::Event;
+
+#[test]
+fn lookups_by_value_reference_and_name_and_typed_start_values() {
+    let t = <Counter as CoSimulation>::table();
+    assert_eq!(t.index_of_vr(3), Some(2));
+    assert_eq!(t.index_of_vr(99), None);
+    assert_eq!(t.lookup("y"), Some(3));
+    assert_eq!(t.lookup("nope"), None);
+    let v = t.start_values();
+    assert_eq!(v.0, vec![Value::Real(0.0), Value::Real(1.0), Value::Real(1.0), Value::Real(0.0)]);
+    assert_eq!(VARS[1].range_text(), "[0, 10]");
+    assert_eq!(VARS[1].variability, Variability::Fixed);
+    assert_eq!(VARS[0].variability, Variability::Continuous);
+}
+
+#[test]
+fn the_guid_follows_the_interface_and_nothing_else() {
+    let info = Counter::info_static();
+    let base = interface_guid(info, &VARS);
+    assert_eq!(base, interface_guid(info, &VARS), "deterministic");
+    let mut described = VARS;
+    described[0].description = "another text";
+    described[1].start = Start::Real(5.0);
+    assert_eq!(interface_guid(info, &described), base, "descriptions and start values stay out");
+    let changes: [fn(&mut [Variable; 4]); 5] =
+        [|v| v[0].name = "w", |v| v[1].vr = 9, |v| v[1].max = Some(11.0), |v| v[3].unit = Some("m"), |v| v[2].causality = Causality::Input];
+    for (k, change) in changes.iter().enumerate() {
+        let mut vars = VARS;
+        change(&mut vars);
+        assert_ne!(interface_guid(info, &vars), base, "change {k} kept the GUID");
+    }
+}
+
+#[test]
+fn the_model_description_reads_back_as_the_table_says() {
+    let xml = fmi2::model_description::<Counter>();
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    let (mut names, mut outputs, mut in_outputs, mut xml_guid) = (vec![], vec![], false, String::new());
+    loop {
+        match reader.read_event().expect("well-formed") {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |k: &str| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == k.as_bytes())
+                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
+                };
+                match e.name().as_ref() {
+                    b"fmiModelDescription" => xml_guid = attr("guid").unwrap(),
+                    b"ScalarVariable" => {
+                        names.push((attr("name").unwrap(), attr("valueReference").unwrap(), attr("causality").unwrap(), attr("initial")))
+                    }
+                    b"Outputs" => in_outputs = true,
+                    b"Unknown" if in_outputs => outputs.push(attr("index").unwrap()),
+                    _ => {}
+                }
+            }
+            Event::End(e) if e.name().as_ref() == b"Outputs" => in_outputs = false,
+            _ => {}
+        }
+    }
+    assert_eq!(xml_guid, guid::<Counter>());
+    let expect: Vec<(String, String, String, Option<String>)> = VARS
+        .iter()
+        .map(|v| {
+            let c = match v.causality {
+                Causality::Input => "input",
+                Causality::Parameter => "parameter",
+                Causality::Output => "output",
+                Causality::CalculatedParameter => "calculatedParameter",
+            };
+            (v.name.to_string(), v.vr.to_string(), c.to_string(), v.initial().map(str::to_string))
+        })
+        .collect();
+    assert_eq!(names, expect);
+    assert_eq!(outputs, vec!["4".to_string()], "the output y is variable 4 and listed");
+    // Inputs carry no initial attribute (FMI 2.0 §2.2.7).
+    assert_eq!(names[0].3, None);
+}
+
+#[test]
+fn other_start_values_change_the_xml_but_not_the_guid() {
+    let with = fmi2::model_description_with::<Counter>(&[("k", Value::Real(4.5))]).unwrap();
+    let plain = fmi2::model_description::<Counter>();
+    assert!(with.contains(r#"start="4.5""#) && !plain.contains(r#"start="4.5""#));
+    assert!(with.contains(&guid::<Counter>()));
+    assert!(fmi2::model_description_with::<Counter>(&[("k", Value::Real(40.0))]).is_err(), "out of range");
+    assert!(fmi2::model_description_with::<Counter>(&[("y", Value::Real(1.0))]).is_err(), "an output has no start");
+}
+
+#[test]
+fn the_documentation_lists_every_variable() {
+    let html = documentation::<Counter>("<p>intro</p>");
+    assert!(html.contains("<p>intro</p>"));
+    for v in VARS {
+        assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
+    }
+}
