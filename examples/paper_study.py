@@ -36,8 +36,7 @@ import time
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "examples"))
-import geardyn_diagnostics as gd  # noqa: E402
+from geardyn import diagnostics as gd  # noqa: E402
 
 FMU = ROOT / "target" / "fmu" / "GearDyn.fmu"
 SET_B = ROOT / "target" / "fmu" / "GearDyn_setB.json"

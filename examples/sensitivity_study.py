@@ -19,8 +19,7 @@ import time
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "examples"))
-import geardyn_diagnostics as gd  # noqa: E402
+from geardyn import diagnostics as gd  # noqa: E402
 import paper_study as ps  # noqa: E402
 
 # (label, start values changed, signal): the baseline is set B at DIN 7, 10 N m, b = 50 um,

@@ -2,7 +2,8 @@
 # Installs what GearDyn needs and builds the FMU. Idempotent: a second run only rebuilds.
 #   - libclang-dev (fmi-sys generates the FMI 2.0 bindings with bindgen), valgrind (C harness)
 #   - .venv: Python with the pinned packages of requirements.txt
-#   - target/fmu/GearDyn.fmu (cargo run --release -p fmu-build)
+#   - the geardyn Python package, editable (pyproject.toml)
+#   - target/fmu/GearDyn.fmu, Motor.fmu, Brake.fmu and examples/rig/rig.ssp (cargo run --release -p fmu-build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,6 +31,12 @@ if ! cmp -s requirements.txt .venv/.installed-requirements 2>/dev/null; then
     echo "setup: installing the pinned Python packages"
     .venv/bin/pip install -q --disable-pip-version-check -r requirements.txt
     cp requirements.txt .venv/.installed-requirements
+fi
+# The project's own package (python/geardyn), editable: the examples and tests import it.
+if ! cmp -s pyproject.toml .venv/.installed-pyproject 2>/dev/null; then
+    echo "setup: installing the geardyn package (editable)"
+    .venv/bin/pip install -q --disable-pip-version-check --no-deps -e .
+    cp pyproject.toml .venv/.installed-pyproject
 fi
 
 cargo run --release -q -p fmu-build

@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import geardyn_diagnostics as gd  # noqa: E402
+from geardyn import diagnostics as gd  # noqa: E402
 
 N = 1024
 T = 2 * np.pi * np.arange(N) / N

@@ -12,8 +12,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import geardyn_diagnostics as gd  # noqa: E402
+from geardyn import diagnostics as gd  # noqa: E402
 import paper_study as ps  # noqa: E402
 
 CASES = dict(ps.FAULTS)

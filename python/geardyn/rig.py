@@ -1,0 +1,195 @@
+"""The paper's test rig as a co-simulation of three FMUs (docs/rig.md): the drive (Motor.fmu), the
+gearbox (GearDyn) and the loading machine (Brake.fmu), wired speed-to-torque at each shaft by
+examples/rig/SystemStructure.ssd and packed by fmu-build as examples/rig/rig.ssp.
+
+Two existing engines run it:
+- fmpy's SSP master (`run_ssp`): fixed communication step, all FMUs step in parallel (Jacobi);
+- one container FMU made from the same SSP by fmu_manipulation_toolbox's fmucontainer
+  (`container`, `run_container`): an FMI 2.0 FMU any importer can run, here fmpy's simulate_fmu.
+
+Both return the system outputs of the SSD (drive.*, gearbox.*, load.*) at the end of each
+communication step, so that their results line up sample for sample.
+"""
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import zipfile
+
+import numpy as np
+
+from . import diagnostics as gd
+from .paths import ROOT, fmu_build_binary, fmu_dir
+
+RIG_DIR = ROOT / "examples" / "rig"
+SSP = RIG_DIR / "rig.ssp"
+START_VALUES = RIG_DIR / "GearDyn_rig_start_values.txt"
+#: when the rig has run up and settled (drive ramp 0.5 s, then the speed loop settles): also the
+#: gearbox's sa.settle_time in GearDyn_rig_start_values.txt
+SETTLE = 1.0
+SPEED = 2 * math.pi * 40
+BRAKE_TORQUE = 10.0
+
+
+def system_outputs(ssp=SSP):
+    """Names of the SSD's system output connectors (what the container exposes)."""
+    from fmpy.ssp.ssd import read_ssd
+
+    return [c.name for c in read_ssd(str(ssp)).system.connectors if c.kind == "output"]
+
+
+def _case_fmu(out, start_text):
+    """GearDyn_rig.fmu with other start values: fmu-build packs the binary of GearDyn.fmu."""
+    sv = out.with_suffix(".txt")
+    sv.write_text(start_text)
+    tool = fmu_build_binary()
+    cmd = [str(tool)] if tool.is_file() else ["cargo", "run", "--release", "-q", "-p", "fmu-build", "--"]
+    subprocess.run(cmd + ["--case-fmu", str(out), "--start-values", str(sv)], cwd=ROOT, check=True, capture_output=True)
+    return out
+
+
+def variant(out_dir, name, gearbox=None):
+    """A copy of rig.ssp named `name`.ssp in out_dir whose gearbox has extra start values, e.g.
+    {"fault.diameter": 3e-3}; rig.ssp itself when there are none."""
+    if not gearbox:
+        return SSP
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    text = START_VALUES.read_text() + "".join(f"{k} = {v!r}\n" for k, v in gearbox.items())
+    case = _case_fmu(out_dir / f"{name}_GearDyn_rig.fmu", text)
+    path = out_dir / f"{name}.ssp"
+    with zipfile.ZipFile(SSP) as zin, zipfile.ZipFile(path, "w") as zout:
+        for item in zin.infolist():
+            data = case.read_bytes() if item.filename == "resources/GearDyn_rig.fmu" else zin.read(item)
+            zout.writestr(item, data)
+    return path
+
+
+def container(ssp, step, out_dir):
+    """The rig of `ssp` as one FMI 2.0 container FMU whose embedded FMUs exchange values every
+    `step` seconds (fmucontainer from fmu_manipulation_toolbox, which reads the SSP)."""
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    name = f"{pathlib.Path(ssp).stem}_{step:g}".replace(".", "p").replace("-", "m")
+    local = out_dir / f"{name}.ssp"
+    shutil.copy(ssp, local)
+    tool = pathlib.Path(sys.executable).with_name("fmucontainer")
+    proc = subprocess.run([str(tool), "-container", f"{local.name}:{step!r}", "-fmu-directory", str(out_dir)],
+                          capture_output=True, text=True)
+    fmu = out_dir / f"{name}.fmu"
+    if proc.returncode != 0 or not fmu.is_file():
+        raise RuntimeError(f"fmucontainer failed:\n{proc.stdout}\n{proc.stderr}")
+    return fmu
+
+
+def run_ssp(ssp, stop, step):
+    """The rig with fmpy's SSP master; the system outputs at the end of each step."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    r = simulate_ssp(str(ssp), stop_time=stop, step_size=step)
+    out = {n: np.asarray(r[n]) for n in system_outputs(ssp)}
+    # fmpy labels each row with the step's start time; its values are those at the step's end.
+    out["time"] = np.asarray(r["time"]) + step
+    return out
+
+
+def run_container(fmu, stop, step):
+    """The container FMU through fmpy's simulate_fmu; the outputs at the end of each step."""
+    from fmpy import simulate_fmu
+
+    r = simulate_fmu(str(fmu), stop_time=stop, step_size=step, output_interval=step)
+    keep = r["time"] > 0.5 * step  # the row at t = 0 (before any step) has no SSP counterpart
+    return {n: np.asarray(r[n][keep]) for n in r.dtype.names}
+
+
+def settled(res, settle=SETTLE):
+    return res["time"] >= settle
+
+
+def summary(res, settle=SETTLE):
+    """Means over the settled window: speed, torques and the power balance."""
+    w = settled(res, settle)
+    m = {k: float(np.mean(res[k][w])) for k in
+         ["drive.speed", "gearbox.motor_torque", "load.torque", "drive.shaft_power", "load.power", "gearbox.damping_power"]}
+    m["speed_sd"] = float(np.std(res["drive.speed"][w]))
+    m["sa_rms"] = float(res["gearbox.sa_rms"][-1])
+    m["sa_kurtosis"] = float(res["gearbox.sa_kurtosis"][-1])
+    m["sa_revolutions"] = int(res["gearbox.sa_revolutions"][-1])
+    return m
+
+
+def tach_angle(time, shaft_angle):
+    """The shaft angle as a once-per-revolution tachometer sees it: pulse times where the measured
+    angle passes whole revolutions, and the angle interpolated linearly between pulses (constant
+    speed within each revolution), as order tracking of the paper's experiments does."""
+    time, shaft_angle = np.asarray(time), np.asarray(shaft_angle)
+    k0, k1 = math.ceil(shaft_angle[0] / (2 * math.pi)), math.floor(shaft_angle[-1] / (2 * math.pi))
+    revs = np.arange(k0, k1 + 1) * 2 * math.pi
+    pulses = np.interp(revs, shaft_angle, time)  # the measured angle rises monotonically once running
+    inside = (time >= pulses[0]) & (time <= pulses[-1])
+    return time[inside], np.interp(time[inside], pulses, revs), inside
+
+
+def order_tracked_sa(res, teeth=(17, 49), settle=SETTLE, points=1024, signal="gearbox.acceleration_y"):
+    """Synchronous average over the gear revolution of the housing signal, resampled by the gear
+    angle that the tachometer on the input shaft gives (pinion angle x z_p / z_g), over the
+    first z_p whole gear revolutions after settling (every tooth pair meets once)."""
+    w = settled(res, settle)
+    t, angle, inside = tach_angle(res["time"][w], res["gearbox.pinion_angle"][w])
+    gear = angle * teeth[0] / teeth[1]
+    end = 2 * math.pi * (math.ceil(gear[0] / (2 * math.pi)) + teeth[0])
+    keep = gear <= end + 1e-9
+    return gd.synchronous_average(gear[keep], res[signal][w][inside][keep], points)
+
+
+def prescribed(stop, step, gearbox=None, settle=SETTLE):
+    """GearDyn alone at the rig's operating point: the motor an ideal 40 rps, the brake an ideal
+    10 N m (the FMU's defaults). Outputs under the rig's names where they have one."""
+    from fmpy import simulate_fmu
+
+    names = {"vibration.acceleration_y": "gearbox.acceleration_y", "pinion.angle": "gearbox.pinion_angle",
+             "gear.angle": "gearbox.gear_angle", "motor.torque": "gearbox.motor_torque", "sa.rms": "gearbox.sa_rms",
+             "sa.kurtosis": "gearbox.sa_kurtosis", "sa.revolutions": "gearbox.sa_revolutions",
+             "damping.power": "gearbox.damping_power"}
+    start = {"sa.settle_time": settle, **(gearbox or {})}
+    r = simulate_fmu(str(fmu_dir() / "GearDyn.fmu"), stop_time=stop, step_size=step, output_interval=step,
+                     start_values=start, output=list(names))
+    keep = r["time"] > 0.5 * step
+    out = {names[n]: np.asarray(r[n][keep]) for n in names}
+    out["time"] = np.asarray(r["time"][keep])
+    return out
+
+
+def torsional_modes(motor_inertia=0.0087, shaft=7.9e3, pinion=6.0e-5, gear=2.6e-3, teeth=(17, 49),
+                    output_shaft=1.9e3, brake_flange=4.5e-3, coupling=3000.0, brake_rotor=0.0087):
+    """Undamped torsional modes of the rig (Hz), reduced to the input shaft with a rigid mesh:
+    drive rotor - input shaft - pinion and gear - output shaft - flange - coupling - brake rotor.
+    The defaults are the FMUs' (GearDyn set A, Motor, Brake)."""
+    r2 = (teeth[0] / teeth[1]) ** 2
+    j = np.diag([motor_inertia, pinion + gear * r2, brake_flange * r2, brake_rotor * r2])
+    k = np.zeros((4, 4))
+    for a, b, s in [(0, 1, shaft), (1, 2, output_shaft * r2), (2, 3, coupling * r2)]:
+        k[a, a] += s
+        k[b, b] += s
+        k[a, b] -= s
+        k[b, a] -= s
+    w2 = np.linalg.eigvals(np.linalg.solve(j, k)).real
+    return sorted(math.sqrt(max(x, 0.0)) / (2 * math.pi) for x in w2 if x > 1e-6)
+
+
+def step_sweep(steps, stop=2.0, settle=SETTLE, ssp=SSP):
+    """Settled speed statistics of the rig against the communication step: (step, mean, sd, error)."""
+    rows = []
+    for h in steps:
+        try:
+            s = summary(run_ssp(ssp, stop, h), settle)
+            rows.append((h, s["drive.speed"], s["speed_sd"], ""))
+        except Exception as e:  # an unstable loop drives a value out of its range: the FMU refuses it
+            rows.append((h, float("nan"), float("nan"), str(e).splitlines()[0][:80]))
+    return rows
+
+
+def tmpdir(prefix="geardyn-rig-"):
+    return pathlib.Path(tempfile.mkdtemp(prefix=prefix))
