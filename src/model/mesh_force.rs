@@ -34,22 +34,17 @@ pub enum PairKind {
 }
 
 /// The linear piece of the contact law a pair is on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Piece {
-    Open = 0,
-    Drive = 1,
-    Back = 2,
+    #[default]
+    Open,
+    Drive,
+    Back,
 }
 
-impl Piece {
-    fn from_bits(b: u32) -> Piece {
-        match b & 3 {
-            1 => Piece::Drive,
-            2 => Piece::Back,
-            _ => Piece::Open,
-        }
-    }
-}
+/// Most pairs that can touch at once: one before A, up to three inside the path (contact ratio
+/// below 3 for spur gears), and those after E within one base pitch.
+pub const MAX_PAIRS: usize = 6;
 
 /// One pair that can touch at the current mesh position.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -95,13 +90,13 @@ pub struct MeshEval {
     /// d(force_d)/d(y_d): the stiffness of the pairs touching along each normal.
     pub slope: [f64; MAX_DIRS],
     pub pairs_in_contact: u32,
-    /// Which piece each pair slot is on (two bits per slot), for Newton and event location.
-    pub pieces: u32,
+    /// Which piece each pair slot is on, for Newton and event location.
+    pub pieces: [Piece; MAX_PAIRS],
 }
 
 impl MeshEval {
     pub fn piece(&self, slot: usize) -> Piece {
-        Piece::from_bits(self.pieces >> (2 * slot))
+        self.pieces[slot]
     }
     pub fn total_force(&self) -> f64 {
         self.force.iter().sum()
@@ -165,7 +160,7 @@ impl ContactLaw {
                 m.slope[d] += k;
                 m.pairs_in_contact += 1;
             }
-            m.pieces |= (piece as u32) << (2 * i);
+            m.pieces[i] = piece;
         }
         m
     }

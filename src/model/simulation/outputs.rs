@@ -1,0 +1,92 @@
+//! Outputs from the state (docs/model.md §8): physical DOFs from the modal state, accelerations,
+//! the sensor signal and every output of the FMU.
+
+use super::*;
+
+impl Simulation {
+    /// Physical displacement of a DOF from the modal state.
+    pub(super) fn dof(&self, d: usize, modal: &[f64; NDOF]) -> f64 {
+        self.rows[d].iter().zip(modal).map(|(r, m)| r * m).sum()
+    }
+
+    /// Modal accelerations from the equations of motion at the current state and mesh force.
+    pub(super) fn modal_acceleration(&self) -> [f64; NDOF] {
+        let st = &self.state;
+        let zeta = self.system.damping_ratio;
+        let tb = st.inputs.brake_torque;
+        let mut acc = [0.0; NDOF];
+        for (a, (x, &mode)) in acc.iter_mut().zip(&self.modes).enumerate() {
+            let w = self.system.omega[mode];
+            *x = self.b_brake[a] * tb + st.mesh_modal[a] - 2.0 * zeta * w * st.eta_dot[a] - w * w * st.eta[a];
+        }
+        acc
+    }
+
+    /// Gear angle and vibration.acceleration_y, computed exactly as `outputs` computes them.
+    pub fn sensor(&self) -> (f64, f64) {
+        let acc = self.modal_acceleration();
+        let angle = self.state.motor_angle * self.ratio + self.dof(GEAR_ROT, &self.state.eta);
+        (angle, self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc))
+    }
+
+    pub fn outputs(&self) -> Outputs {
+        let st = &self.state;
+        let acc = self.modal_acceleration();
+        let q = |d| self.dof(d, &st.eta);
+        let v = |d| self.dof(d, &st.eta_dot);
+        let a = |d| self.dof(d, &acc);
+        let p = &self.params;
+        let pin_acc = [a(PINION_X), a(PINION_Y), a(PINION_Z)];
+        let gear_acc = [a(GEAR_X), a(GEAR_Y), a(GEAR_Z)];
+        let sol = &st.solution;
+        let alpha = self.geo.pressure_angle;
+        let pos = &self.pos;
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for d in 0..MAX_DIRS {
+            fx += sol.eval.force[d] * pos.normals[d].sin;
+            fy += sol.eval.force[d] * pos.normals[d].cos;
+        }
+        // Angle of the resultant's line; a back-flank resultant points the other way along it.
+        let contact_angle = if fx == 0.0 && fy == 0.0 {
+            alpha
+        } else if fy >= 0.0 {
+            fx.atan2(fy)
+        } else {
+            (-fx).atan2(-fy)
+        };
+        Outputs {
+            time: st.time,
+            pinion_bearing_force: [PINION_X, PINION_Y, PINION_Z].map(|d| p.pinion.bearing_stiffness * q(d)),
+            gear_bearing_force: [GEAR_X, GEAR_Y, GEAR_Z].map(|d| p.gear.bearing_stiffness * q(d)),
+            pinion_acceleration: pin_acc,
+            gear_acceleration: gear_acc,
+            vibration_acceleration: [0, 1, 2].map(|i| pin_acc[i] + gear_acc[i]),
+            mesh_contact_angle: contact_angle,
+            mesh_force: sol.eval.total_force(),
+            mesh_stiffness: sol.eval.total_slope(),
+            mesh_transmission_error: self.geo.pinion.base * q(PINION_ROT) - self.geo.gear.base * q(GEAR_ROT),
+            mesh_pairs_in_contact: sol.eval.pairs_in_contact,
+            mesh_in_contact: sol.eval.pairs_in_contact > 0,
+            fault_displacement_error: if st.fault_error == NO_CONTACT { 0.0 } else { st.fault_error },
+            fault_contact_angle: st.fault_angle,
+            pinion_angle: st.motor_angle + q(PINION_ROT),
+            pinion_speed: st.inputs.motor_speed + v(PINION_ROT),
+            gear_angle: st.motor_angle * self.ratio + q(GEAR_ROT),
+            gear_speed: st.inputs.motor_speed * self.ratio + v(GEAR_ROT),
+            brake_speed: st.inputs.motor_speed * self.ratio + v(BRAKE_ROT),
+            motor_torque: -p.pinion.shaft_stiffness * q(PINION_ROT),
+            damping_power: self
+                .modes
+                .iter()
+                .zip(&st.eta_dot)
+                .map(|(&i, v)| 2.0 * self.system.damping_ratio * self.system.omega[i] * v * v)
+                .sum(),
+        }
+    }
+
+    /// Physical DOF displacements and velocities (for checks against other integrators).
+    pub fn physical_state(&self) -> (Vec13, Vec13) {
+        let st = &self.state;
+        (Vec13::from_fn(|d, _| self.dof(d, &st.eta)), Vec13::from_fn(|d, _| self.dof(d, &st.eta_dot)))
+    }
+}

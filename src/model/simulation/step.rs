@@ -1,0 +1,293 @@
+//! Stepping: the static start, the exact modal step with the implicit mesh force, split at
+//! contact and pair-change events (docs/model.md §7).
+
+use super::*;
+
+pub(super) struct StepCache {
+    pub(super) h: f64,
+    pub(super) coeff: [StepCoefficients; NDOF],
+    pub(super) a00: f64,
+}
+
+/// A step is split at most this many times at its contact or pair-change events.
+pub(super) const MAX_SPLITS: u32 = 4;
+
+impl Simulation {
+    /// Static equilibrium for the current inputs at the current mesh position (docs/model.md §6).
+    pub(super) fn static_equilibrium(&mut self) {
+        let na = self.modes.len();
+        let w2: Vec<f64> = self.modes.iter().map(|&i| self.system.omega[i].powi(2)).collect();
+        let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        *self.pos = pos;
+        let c = self.participations(&pos);
+        let tb = self.state.inputs.brake_torque;
+        let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            for a in 0..na {
+                cp.y_free[d] += c[d][a] * self.b_brake[a] * tb / w2[a];
+            }
+            for e in (0..MAX_DIRS).filter(|&e| pos.present[e]) {
+                cp.a[d][e] = (0..na).map(|a| c[d][a] * c[e][a] / w2[a]).sum();
+            }
+        }
+        let sol = mesh_force::solve(&self.law, &pos.pairs[..pos.n], &cp);
+        let st = &mut self.state;
+        for a in 0..na {
+            let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
+            st.mesh_modal[a] = fm;
+            st.eta[a] = (self.b_brake[a] * tb + fm) / w2[a];
+            st.eta_dot[a] = 0.0;
+        }
+        st.solution = sol;
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
+    }
+
+    pub(super) fn fresh_coefficients(&self, h: f64) -> StepCache {
+        let zeta = self.system.damping_ratio;
+        let mut coeff = [StepCoefficients::default(); NDOF];
+        for (c, &i) in coeff.iter_mut().zip(&self.modes) {
+            *c = StepCoefficients::new(self.system.omega[i], zeta, h);
+        }
+        let a00 = coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
+        StepCache { h, coeff, a00 }
+    }
+
+    pub(super) fn coefficients(&mut self, h: f64) {
+        if self.cache.as_ref().is_none_or(|c| c.h != h) {
+            self.cache = Some(self.fresh_coefficients(h));
+        }
+    }
+
+    /// Advance by `dt` > 0 under `inputs`, held constant over the interval. A change of motor
+    /// speed acts at the start of the interval as a step of the prescribed motor: the bodies keep
+    /// their absolute velocities, so the deviation velocities jump (the exact impulse response).
+    pub fn advance(&mut self, dt: f64, inputs: Inputs) -> Result<(), SimError> {
+        self.advance_inner::<false>(dt, inputs, |_, _, _| {})
+    }
+
+    /// `advance`, calling `observe(time, gear angle, vibration.acceleration_y)` after every
+    /// internal step: the sampling an online synchronous average needs (docs/model.md §9).
+    pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, observe: impl FnMut(f64, f64, f64)) -> Result<(), SimError> {
+        self.advance_inner::<true>(dt, inputs, observe)
+    }
+
+    /// OBSERVE = false skips the sensor computation in the step loop.
+    pub(super) fn advance_inner<const OBSERVE: bool>(
+        &mut self,
+        dt: f64,
+        inputs: Inputs,
+        mut observe: impl FnMut(f64, f64, f64),
+    ) -> Result<(), SimError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SimError::BadArgument { name: "communication step", value: dt, allowed: "> 0" });
+        }
+        for (name, v) in [("motor.speed", inputs.motor_speed), ("brake.torque", inputs.brake_torque)] {
+            if !v.is_finite() {
+                return Err(SimError::BadArgument { name, value: v, allowed: "a finite number" });
+            }
+        }
+        let d_omega = inputs.motor_speed - self.state.inputs.motor_speed;
+        if d_omega != 0.0 {
+            for a in 0..self.modes.len() {
+                self.state.eta_dot[a] -= d_omega * self.b_speed[a];
+            }
+        }
+        self.state.inputs = inputs;
+        // Importers compute communication steps as differences of absolute times, a few ulps off
+        // a multiple of the solver step: within 1e-6 of a step that is the multiple, stepped with
+        // solver.step itself, so the trajectory does not depend on the importer's time arithmetic.
+        // Otherwise the interval is split into equal steps no longer than solver.step.
+        let ratio = dt / self.params.solver_step;
+        let (n, h) = if ratio.round() >= 1.0 && (ratio - ratio.round()).abs() <= 1e-6 {
+            (ratio.round() as u64, self.params.solver_step)
+        } else {
+            let n = ratio.ceil().max(1.0) as u64;
+            (n, dt / n as f64)
+        };
+        self.coefficients(h);
+        let t0 = self.state.time;
+        for k in 1..=n {
+            self.step(h);
+            self.state.time = if k == n { t0 + dt } else { t0 + dt * (k as f64 / n as f64) };
+            if OBSERVE {
+                let (angle, acc_y) = self.sensor();
+                observe(self.state.time, angle, acc_y);
+            }
+        }
+        self.state.time = t0 + dt;
+        let ok = self.state.eta.iter().chain(&self.state.eta_dot).all(|x| x.is_finite());
+        if ok {
+            Ok(())
+        } else {
+            Err(SimError::NotFinite { time: self.state.time })
+        }
+    }
+
+    /// One internal step of length h. Zone changes (a pair entering or leaving the path or a
+    /// corner reach) and contact changes are non-smooth: resolved only to the step grid they
+    /// would cost O(h) impulse errors with a large constant, so the step is split at its first
+    /// event (kinematic events exactly, contact events by linear interpolation of the
+    /// compression) and the rest is stepped again, up to MAX_SPLITS times.
+    pub(super) fn step(&mut self, h: f64) {
+        let cache = self.cache.take().expect("coefficients set");
+        let mut next = self.next.take().expect("step buffer");
+        self.substep(&self.state, h, &cache, &mut next);
+        self.cache = Some(cache);
+        self.finish_piece(next, h, 0);
+    }
+
+    pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32) {
+        if depth < MAX_SPLITS {
+            if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos) {
+                let first = self.fresh_coefficients(theta * h);
+                let mut spare = self.spare.take().expect("step buffer");
+                self.substep(&self.state, theta * h, &first, &mut spare);
+                std::mem::swap(&mut self.state, &mut spare.state);
+                std::mem::swap(&mut self.pos, &mut spare.pos);
+                self.spare = Some(spare);
+                if let Some((index, travel)) = kinematic {
+                    // Land exactly after the zone change; the displacement is continuous, the
+                    // force may jump: start the rest of the step from its right-hand limit.
+                    self.state.mesh_index = index;
+                    self.state.mesh_travel = travel;
+                    self.refresh_mesh_force();
+                }
+                let rest_h = (1.0 - theta) * h;
+                let rest = self.fresh_coefficients(rest_h);
+                self.substep(&self.state, rest_h, &rest, &mut next);
+                self.finish_piece(next, rest_h, depth + 1);
+                return;
+            }
+        }
+        std::mem::swap(&mut self.state, &mut next.state);
+        std::mem::swap(&mut self.pos, &mut next.pos);
+        self.next = Some(next);
+    }
+
+    /// Re-evaluate the mesh force at the current displacement (after a zone change).
+    pub(super) fn refresh_mesh_force(&mut self) {
+        let na = self.modes.len();
+        let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        *self.pos = pos;
+        let c = self.participations(&pos);
+        let st = &self.state;
+        let mut y = [0.0; MAX_DIRS];
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            y[d] = (0..na).map(|a| c[d][a] * st.eta[a]).sum();
+        }
+        let ev = self.law.evaluate(&pos.pairs[..pos.n], &y);
+        let mut p = [0.0; MAX_DIRS];
+        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
+            p[d] = if d == NOMINAL { self.stiffness.mean * y[d] - ev.force[d] } else { -ev.force[d] };
+        }
+        let st = &mut self.state;
+        for (a, m) in st.mesh_modal.iter_mut().enumerate().take(na) {
+            *m = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
+        }
+        st.solution = Solution { y, p, eval: ev };
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
+    }
+
+    /// The state after a step of length h from `from` (coefficients for h in `cache`).
+    pub(super) fn substep(&self, from: &State, h: f64, cache: &StepCache, out: &mut Buf) {
+        let na = self.modes.len();
+        let omega = from.inputs.motor_speed;
+        let tb = from.inputs.brake_torque;
+        let pb = self.geo.base_pitch;
+        let st = &mut *out.state;
+        *st = *from;
+        // Rigid-body kinematics: the mesh advances with the motor angle.
+        st.motor_angle += omega * h;
+        st.mesh_travel += self.geo.pinion.base * omega * h;
+        while st.mesh_travel >= pb {
+            st.mesh_travel -= pb;
+            st.mesh_index += 1;
+        }
+        while st.mesh_travel < 0.0 {
+            st.mesh_travel += pb;
+            st.mesh_index -= 1;
+        }
+        // Free response: the step with the end-of-step mesh departure force left at zero.
+        let mut eta_f = [0.0; NDOF];
+        let mut v_f = [0.0; NDOF];
+        for a in 0..na {
+            let c = &cache.coeff[a];
+            let ext = self.b_brake[a] * tb;
+            let f0 = ext + st.mesh_modal[a];
+            eta_f[a] = c.a[0][0] * st.eta[a] + c.a[0][1] * st.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext;
+            v_f[a] = c.a[1][0] * st.eta[a] + c.a[1][1] * st.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext;
+        }
+        let pos = &mut *out.pos;
+        self.mesh_at_into(st.mesh_index, st.mesh_travel, pos);
+        let corners = pos.present[APPROACH] || pos.present[RECESS];
+        let mut c = [[0.0; NDOF]; MAX_DIRS];
+        // Corner pairs carry load a small share of the time. First solve without them; if their
+        // exact end-of-step compressions are then all <= 0 they are open, contribute nothing to
+        // the other equations, and the reduced solution is the full one. Else solve with all.
+        // The end of the step for a solution: free response plus the departure force's.
+        let apply = |st: &mut State, c: &[[f64; NDOF]; MAX_DIRS], sol: &Solution| {
+            for a in 0..na {
+                let co = &cache.coeff[a];
+                let fm: f64 = (0..MAX_DIRS).filter(|&d| pos.present[d]).map(|d| c[d][a] * sol.p[d]).sum();
+                st.eta[a] = eta_f[a] + co.b1[0] * fm;
+                st.eta_dot[a] = v_f[a] + co.b1[1] * fm;
+                st.mesh_modal[a] = fm;
+            }
+        };
+        let sol = if corners {
+            let mut reduced = pos.pairs;
+            for p in reduced[..pos.n].iter_mut().filter(|p| p.kind != PairKind::Path) {
+                *p = EMPTY;
+            }
+            let present = [true, pos.present[FAULT], false, false];
+            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, &eta_f, cache, &mut c);
+            apply(st, &c, &sol);
+            let q = IN_PLANE.map(|d| self.dof(d, &st.eta));
+            for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
+                sol.y[d] = in_plane_approach(&pos.normals[d], &q);
+            }
+            let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
+            if closed {
+                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, cache, &mut c);
+                apply(st, &c, &sol);
+            }
+            sol
+        } else {
+            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, cache, &mut c);
+            apply(st, &c, &sol);
+            sol
+        };
+        st.solution = sol;
+        st.fault_angle = pos.fault_angle;
+        st.fault_error = pos.fault_error;
+    }
+
+    /// The implicit mesh-force solve of one step over the normals present in `pos`, with their
+    /// modal participations.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn coupled_solve(
+        &self,
+        pairs: &[Pair],
+        present: &[bool; MAX_DIRS],
+        normals: &[Normal; MAX_DIRS],
+        eta_f: &[f64; NDOF],
+        cache: &StepCache,
+        c: &mut [[f64; NDOF]; MAX_DIRS],
+    ) -> Solution {
+        let na = self.modes.len();
+        self.participations_into(present, normals, c);
+        let mut cp = Coupling { k_mean: self.stiffness.mean, present: *present, ..Default::default() };
+        for d in (0..MAX_DIRS).filter(|&d| present[d]) {
+            cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
+            for e in (d..MAX_DIRS).filter(|&e| present[e]) {
+                let v =
+                    if d == NOMINAL && e == NOMINAL { cache.a00 } else { (0..na).map(|a| cache.coeff[a].b1[0] * c[d][a] * c[e][a]).sum() };
+                cp.a[d][e] = v;
+                cp.a[e][d] = v;
+            }
+        }
+        mesh_force::solve(&self.law, pairs, &cp)
+    }
+}
