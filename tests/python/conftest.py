@@ -5,8 +5,8 @@ from ctypes import byref
 
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
 from fmpy.fmi1 import calloc, free
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU = ROOT / "target" / "fmu" / "GearDyn.fmu"
@@ -47,6 +47,14 @@ class Log:
         return "\n".join(m for _, _, m in self.lines)
 
 
+# fmpy's native logger proxy (fmpy.logging.addLoggerProxy) keeps one global pointer to the last
+# Python logger it was given, and fmpy's default callbacks log through that proxy too. A logger
+# freed after its test would then be called by the next FMU that logs through fmpy's defaults
+# (a segmentation fault when Motor.fmu refused a parameter after the hardening tests). Keep
+# every logger alive for the session.
+_ALIVE = []
+
+
 def callbacks(log):
     cb = fmi2CallbackFunctions()
     cb.logger = fmi2CallbackLoggerTYPE(log)
@@ -55,6 +63,7 @@ def callbacks(log):
     from fmpy.logging import addLoggerProxy  # formats the "%s" varargs before calling back
 
     addLoggerProxy(byref(cb))
+    _ALIVE.append((cb, log))
     return cb
 
 

@@ -300,6 +300,19 @@ impl Simulation {
         if s.eta[na..].iter().chain(&s.eta_dot[na..]).any(|&x| x != 0.0) {
             return Err("the state moves modes that no force reaches".into());
         }
+        // The inputs the state was stepped with: a speed jump from an absurd one would be absurd.
+        if s.inputs.motor_speed.abs() > 1e4 || s.inputs.brake_torque.abs() > 1e5 {
+            return Err(format!(
+                "the state's inputs (motor speed {} rad/s, brake torque {} N m) lie beyond the physical bounds (1e4 rad/s, 1e5 N m)",
+                s.inputs.motor_speed, s.inputs.brake_torque
+            ));
+        }
+        // Mesh forces (N) and approaches (m) far beyond any gear's: a step from them would send the
+        // velocities, and the damping power that squares them, past f64.
+        let forces = s.solution.p.iter().chain(&s.mesh_modal).chain(&s.solution.eval.force);
+        if forces.clone().any(|x| x.abs() > 1e10) || s.solution.y.iter().any(|y| y.abs() > 1.0) {
+            return Err("the state holds mesh forces or approaches beyond the physical bounds (1e10 N, 1 m)".into());
+        }
         for d in 0..NDOF {
             let (q, v) = (self.dof(d, &s.eta), self.dof(d, &s.eta_dot));
             let bound = if matches!(d, PINION_ROT | GEAR_ROT | BRAKE_ROT | PINION_TILT_X | PINION_TILT_Y | GEAR_TILT_X | GEAR_TILT_Y) {
