@@ -6,4 +6,4 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
-.venv/bin/python examples/paper_study.py "$@"
+.venv/bin/geardyn-study "$@"

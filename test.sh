@@ -3,11 +3,15 @@
 # Installs what it needs first (scripts/setup.sh).
 set -euo pipefail
 cd "$(dirname "$0")"
-scripts/setup.sh
+scripts/setup.sh --test
 # Style: rustfmt.toml's formatting (applied once; keep it so), and clippy with every warning an
 # error (each lint is fixed, or allowed where it stands with its reason).
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -q -- -D warnings
+# The Python linter (pyproject.toml's [tool.ruff]).
+.venv/bin/ruff check .
 # --include-ignored: the tests that need the packed FMU and the Python environment, built above.
 cargo test --release --workspace --all-targets -- --include-ignored
+# The README's library example as a doctest (--all-targets leaves doctests out).
+cargo test --release --doc -p geardyn
 .venv/bin/python -m pytest -q tests/python

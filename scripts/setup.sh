@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what GearDyn needs and builds the FMU. Idempotent: a second run only rebuilds.
 #   - libclang-dev (fmi-sys generates the FMI 2.0 bindings with bindgen), valgrind (C harness)
-#   - .venv: Python with the pinned packages of requirements.txt
+#   - .venv: Python with the pinned packages of requirements.txt (and requirements-test.txt with --test)
 #   - the geardyn Python package, editable (pyproject.toml)
 #   - target/fmu/GearDyn.fmu, Motor.fmu, Brake.fmu and examples/rig/rig.ssp (cargo run --release -p fmu-build)
 set -euo pipefail
@@ -27,10 +27,15 @@ if [ ! -x .venv/bin/python ]; then
     echo "setup: creating .venv"
     "$PY" -m venv .venv
 fi
-if ! cmp -s requirements.txt .venv/.installed-requirements 2>/dev/null; then
-    echo "setup: installing the pinned Python packages"
-    .venv/bin/pip install -q --disable-pip-version-check -r requirements.txt
-    cp requirements.txt .venv/.installed-requirements
+# requirements.txt: what the jobs need; with --test also requirements-test.txt (pytest, ruff).
+REQ=requirements.txt
+if [ "${1:-}" = "--test" ]; then
+    REQ=requirements-test.txt
+fi
+if ! cat requirements.txt "$REQ" | cmp -s - .venv/.installed-$REQ 2>/dev/null; then
+    echo "setup: installing the pinned Python packages ($REQ)"
+    .venv/bin/pip install -q --disable-pip-version-check -r "$REQ"
+    cat requirements.txt "$REQ" > .venv/.installed-$REQ
 fi
 # The project's own package (python/geardyn), editable: the examples and tests import it.
 if ! cmp -s pyproject.toml .venv/.installed-pyproject 2>/dev/null; then

@@ -11,6 +11,11 @@ pub mod model;
 /// The generic FMI layer, re-exported for the tests and tools that drive GearDyn through it.
 pub use fmi_layer;
 
+/// The README's Rust example, compiled and run by `cargo test --doc` so that it cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 // The FMU's C symbols, only in the shared library that fmu-build packs.
 #[cfg(feature = "fmi-export")]
 fmi_layer::export_fmi2!(crate::fmu::GearDynFmu);

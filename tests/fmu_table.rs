@@ -13,6 +13,20 @@ fn table() -> &'static geardyn::fmi_layer::VariableTable {
 }
 
 #[test]
+fn the_variable_page_in_docs_is_what_the_table_produces() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/variables.md");
+    let on_disk = std::fs::read_to_string(path).expect("docs/variables.md");
+    assert!(
+        on_disk == fmu::variables_markdown(),
+        "docs/variables.md differs from the variable table: run `cargo run --release -p fmu-build -- --write-model-description`"
+    );
+    // Every variable has its row.
+    for v in table().vars {
+        assert!(on_disk.contains(&format!("| `{}` |", v.name)), "{}", v.name);
+    }
+}
+
+#[test]
 fn checked_in_model_description_is_what_the_table_produces() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
     let on_disk = std::fs::read_to_string(path).expect("modelDescription/modelDescription.xml");

@@ -1,9 +1,39 @@
-//! The variable list as an HTML page (an FMU's documentation/index.html). Version-neutral.
+//! The variable list as people read it: an HTML page (an FMU's documentation/index.html) and a
+//! Markdown page (a repository's docs), both from the same cells. Version-neutral.
 
 use std::fmt::Write;
 
 use crate::model::ModelInfo;
 use crate::table::{esc, num, Start, Variable};
+
+const HEADER: [&str; 8] = ["name", "vr", "type", "causality", "unit (display)", "start", "range", "description"];
+
+/// One row's cells, unescaped.
+fn cells(v: &Variable) -> [String; 8] {
+    let start = match v.start {
+        Start::None => String::new(),
+        Start::Real(x) => num(x),
+        Start::Integer(x) => x.to_string(),
+        Start::Boolean(x) => x.to_string(),
+        Start::String(x) => x.to_string(),
+    };
+    let unit = match (v.unit, v.display_unit) {
+        (Some(u), Some(d)) => format!("{u} ({d})"),
+        (Some(u), None) => u.to_string(),
+        _ => String::new(),
+    };
+    let range = if v.min.is_some() || v.max.is_some() { v.range_text() } else { String::new() };
+    [
+        v.name.to_string(),
+        v.vr.to_string(),
+        format!("{:?}", v.ty),
+        format!("{:?}", v.causality),
+        unit,
+        start,
+        range,
+        v.description.to_string(),
+    ]
+}
 
 /// The variable list as an HTML page (the FMU's documentation/index.html).
 pub fn documentation_html(info: &ModelInfo, vars: &[Variable], intro_html: &str) -> String {
@@ -12,38 +42,37 @@ pub fn documentation_html(info: &ModelInfo, vars: &[Variable], intro_html: &str)
         h,
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{0}</title>\
          <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 8px;text-align:left}}</style>\
-         </head><body><h1>{0}</h1><p>{1}</p>{2}<h2>Variables</h2><table><tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>unit (display)</th><th>start</th><th>range</th><th>description</th></tr>\n",
+         </head><body><h1>{0}</h1><p>{1}</p>{2}<h2>Variables</h2><table><tr>",
         esc(info.model_name),
         esc(info.description),
         intro_html
     );
+    for c in HEADER {
+        let _ = write!(h, "<th>{c}</th>");
+    }
+    h.push_str("</tr>\n");
     for v in vars {
-        let start = match v.start {
-            Start::None => String::new(),
-            Start::Real(x) => num(x),
-            Start::Integer(x) => x.to_string(),
-            Start::Boolean(x) => x.to_string(),
-            Start::String(x) => esc(x),
-        };
-        let unit = match (v.unit, v.display_unit) {
-            (Some(u), Some(d)) => format!("{u} ({d})"),
-            (Some(u), None) => u.to_string(),
-            _ => String::new(),
-        };
-        let range = if v.min.is_some() || v.max.is_some() { v.range_text() } else { String::new() };
-        let _ = writeln!(
-            h,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            esc(v.name),
-            v.vr,
-            v.ty,
-            v.causality,
-            esc(&unit),
-            start,
-            range,
-            esc(v.description)
-        );
+        let c = cells(v);
+        let _ = write!(h, "<tr><td><code>{}</code></td>", esc(&c[0]));
+        for x in &c[1..] {
+            let _ = write!(h, "<td>{}</td>", esc(x));
+        }
+        h.push_str("</tr>\n");
     }
     h.push_str("</table></body></html>\n");
     h
+}
+
+/// The variable list as a Markdown page, with a first line saying it is generated and by what.
+pub fn documentation_markdown(info: &ModelInfo, vars: &[Variable], generated_by: &str) -> String {
+    let mut m = String::new();
+    let _ = writeln!(m, "<!-- Generated from the variable table by `{generated_by}`; do not edit. -->");
+    let _ = writeln!(m, "# {} variables\n\n{}\n", info.model_name, info.description);
+    let _ = writeln!(m, "| {} |", HEADER.join(" | "));
+    let _ = writeln!(m, "|{}", "---|".repeat(HEADER.len()));
+    for v in vars {
+        let c = cells(v).map(|x| x.replace('|', "\\|"));
+        let _ = writeln!(m, "| `{}` | {} |", c[0], c[1..].join(" | "));
+    }
+    m
 }

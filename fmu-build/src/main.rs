@@ -163,7 +163,7 @@ fn run() -> Result<PathBuf, String> {
     let checked_in = root().join("modelDescription").join("modelDescription.xml");
     if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
         eprintln!(
-            "fmu-build: warning: {} differs from the variable table; regenerate it with `cargo run -p fmu-build -- --write-model-description`",
+            "fmu-build: warning: {} differs from the variable table; regenerate it (and docs/variables.md) with `cargo run -p fmu-build -- --write-model-description`",
             checked_in.display()
         );
     }
@@ -242,7 +242,8 @@ fn main() {
             std::process::exit(1);
         }
         std::fs::write(root.join("modelDescription/modelDescription.xml"), xml).expect("write modelDescription.xml");
-        eprintln!("fmu-build: wrote modelDescription/modelDescription.xml");
+        std::fs::write(root.join("docs/variables.md"), geardyn::fmu::variables_markdown()).expect("write docs/variables.md");
+        eprintln!("fmu-build: wrote modelDescription/modelDescription.xml and docs/variables.md");
         return;
     }
     let args: Vec<String> = std::env::args().collect();

@@ -195,6 +195,11 @@ pub fn model_description() -> String {
     fmi_layer::fmi2::model_description::<GearDynFmu>()
 }
 
+/// The variable list as docs/variables.md holds it (generated; tests/fmu_table.rs keeps it true).
+pub fn variables_markdown() -> String {
+    fmi_layer::variables_markdown::<GearDynFmu>("cargo run --release -p fmu-build -- --write-model-description")
+}
+
 /// The FMU's documentation page (documentation/index.html).
 pub fn documentation() -> String {
     let intro = "<p>FMI 2.0 Co-Simulation. Defaults are set A of the paper (17/49 teeth, module 2.5 mm, DIN 10); \

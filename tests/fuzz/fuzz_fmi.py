@@ -290,7 +290,7 @@ def fuzz(fmu, seconds, seed, replay_only=False):
                 batch.append(mutate(rng, rng.choice(corpus)[1], reals))
             else:
                 batch.append([random_call(rng, reals) for _ in range(rng.randrange(1, 40))])
-    for seq, msg in failures:
+    for seq, _msg in failures:
         REGRESSIONS.mkdir(parents=True, exist_ok=True)
         path = REGRESSIONS / f"failure-{abs(hash(json.dumps(seq))) % 10**10}.json"
         path.write_text(json.dumps(seq))

@@ -137,9 +137,9 @@ def test_a_case_fmu_runs_with_its_own_defaults_and_reset_restores_them(tree, tmp
 
 
 def test_a_bad_start_value_file_is_refused_at_instantiation(tree, tmp_path):
+    from conftest import Log, callbacks
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
-    from conftest import Log, callbacks
 
     fmu = case_dir(tree[0], "SetA_F3") / "SetA_F3.fmu"
     md = read_model_description(str(fmu))
@@ -147,7 +147,7 @@ def test_a_bad_start_value_file_is_refused_at_instantiation(tree, tmp_path):
     (unzipped / "resources" / "start_values.txt").write_text("gear.grade = 0\n")
     log = Log()
     s = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier="GearDyn", instanceName="bad")
-    with pytest.raises(Exception):
+    with pytest.raises(Exception, match="Failed to instantiate"):
         s.instantiate(callbacks=callbacks(log))
     assert "gear.grade = 0 is out of range" in log.text() and "start_values.txt line 1" in log.text(), log.text()
     shutil.rmtree(unzipped, ignore_errors=True)

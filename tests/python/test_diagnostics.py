@@ -1,13 +1,10 @@
 """The Python diagnostics on signals with answers known by hand, and against the FMU's online values."""
 import math
-import sys
-import pathlib
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
-
-from geardyn import diagnostics as gd  # noqa: E402
+from geardyn import diagnostics as gd
 
 N = 1024
 T = 2 * np.pi * np.arange(N) / N

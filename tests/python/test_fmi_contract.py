@@ -1,11 +1,11 @@
 """The FMI 2.0 contract at the C boundary, seen by a raw ctypes importer: the logger's
 arguments, refused instantiations, and the functions this FMU does not provide."""
 import ctypes
-from ctypes import CFUNCTYPE, POINTER, byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+from ctypes import CFUNCTYPE, byref, c_char_p, c_double, c_int, c_uint, c_void_p
 
 import pytest
-from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
 from fmpy.fmi1 import calloc, free
+from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 # The logger is variadic; on x86-64 the first vararg arrives like a sixth argument, so a plain
 # six-argument callback sees the format string and the text it formats.

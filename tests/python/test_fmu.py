@@ -3,11 +3,10 @@ import math
 
 import numpy as np
 import pytest
+from conftest import Log, slave, vr
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
-
-from conftest import Log, slave, vr
 
 OMEGA = 2 * math.pi * 40
 ZP, ZG = 17, 49

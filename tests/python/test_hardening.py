@@ -9,10 +9,9 @@ import subprocess
 import sys
 
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
-
 from conftest import Log, callbacks, initialised, slave, vr
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -79,11 +78,11 @@ def test_crafted_states_are_refused_before_anything_is_stepped(md, unzipdir):
     step = struct.pack("<d", 2.5e-6)
     assert data.count(step) >= 1
     tiny = data.replace(step, struct.pack("<d", 1e-30))
-    with pytest.raises(Exception):
+    with pytest.raises(FMICallException):
         s.deSerializeFMUstate(tiny)
     assert "solver.step = 1e-30" in log.text() and "out of range" in log.text(), log.text()[-400:]
     # Junk after a valid state.
-    with pytest.raises(Exception):
+    with pytest.raises(FMICallException):
         s.deSerializeFMUstate(data + b"\x00junk")
     assert "bytes after its end" in log.text()
     # The valid state still restores, and the instance stays usable.
@@ -178,7 +177,7 @@ def test_mutated_states_never_hang_and_never_give_non_finite_outputs_with_ok(fmu
 
 def test_states_the_importer_never_freed_go_with_the_instance(md, unzipdir):
     def rss_kib():
-        return int(next(l for l in open("/proc/self/status") if l.startswith("VmRSS")).split()[1])
+        return int(next(line for line in open("/proc/self/status") if line.startswith("VmRSS")).split()[1])
 
     def cycle():
         s, _ = initialised(md, unzipdir, "leaky")

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.cross_check import validate_result
+from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
-
 from geardyn import rig
 from geardyn.paths import fmu
 
@@ -31,7 +31,7 @@ def test_motor_holds_its_set_point_under_a_constant_load_torque():
 
 
 def test_motor_refuses_a_rated_point_above_synchronous_speed():
-    with pytest.raises(Exception):
+    with pytest.raises(FMICallException):
         simulate_fmu(str(fmu("Motor")), stop_time=0.01, step_size=1e-3, start_values={"rated_speed": 2 * math.pi * 26})
 
 

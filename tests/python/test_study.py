@@ -1,9 +1,6 @@
 """The study's own logic: the detectability rule and the output files, on a small grid."""
-import pathlib
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import paper_study as ps  # noqa: E402
+from geardyn import study as ps
 
 
 def rows_with(values):

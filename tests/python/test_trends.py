@@ -5,15 +5,12 @@
   does not hold is a strict xfail whose reason gives the measured figure (docs/results.md).
 These assert physics: each can fail, and none is tuned to pass."""
 import json
-import pathlib
-import sys
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
-
-from geardyn import diagnostics as gd  # noqa: E402
-import paper_study as ps  # noqa: E402
+from geardyn import diagnostics as gd
+from geardyn import study as ps
 
 CASES = dict(ps.FAULTS)
 LAWS = ["linear", "unilateral"]

@@ -1,0 +1,291 @@
+"""The paper's study through the FMU (docs/model.md §10, paper Table 4): which fault is detectable on
+gears of a given quality?
+
+Sets A (17/49, DIN 10) and B (17/38, DIN 7), healthy and F1..F5 (d = 1.5, 2.5, 3.0, 3.5, 4.0 mm),
+six seeds each. Each run lasts the settling time plus z_p gear revolutions; the FMU computes the
+synchronous average of vibration.acceleration_y online and reports its indicators (sa.*).
+
+The contact laws run side by side (docs/model.md §5): the default, unilateral contact with tip
+corners touching outside the path of contact; unilateral without corner contact; and linear, the
+paper group's published simplification. The laws' names and values come from the FMU's own
+ContactModel enumeration. --contact picks one.
+
+Writes to the output folder (default out/paper_study):
+  runs.csv                 every run's indicators, with its contact law
+  figure_sa.png            the SA of every case, one seed, per law (as the paper's Figure 12)
+  figure_rms_kurtosis.png  RMS against kurtosis over the seeds, per set and law (as Figure 14)
+  detectability.md/.csv    per set and indicator, the smallest fault whose values all lie outside
+                           the healthy values, one column per law, beside the paper's findings
+  pod.png                  (with --seeds >= 20) probability of detection against fault diameter
+
+    geardyn-study [--out DIR] [--seeds N] [--grades 7,10] [--scheduler ADDRESS]
+                                             [--contact all|unilateral|unilateral-no-corner|linear]
+
+Runs go on Dask: a LocalCluster on this machine by default, or an existing cluster with
+--scheduler (its workers need fmpy and read the FMU from the same path).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import pathlib
+import time
+
+import numpy as np
+
+from . import diagnostics as gd
+from .paths import ROOT, fmu_dir
+
+FMU = fmu_dir() / "GearDyn.fmu"
+SET_B = fmu_dir() / "GearDyn_setB.json"
+FAULTS = [("H", 0.0), ("F1", 1.5e-3), ("F2", 2.5e-3), ("F3", 3.0e-3), ("F4", 3.5e-3), ("F5", 4.0e-3)]
+SETS = {"A": {"teeth": (17, 49), "grade": 10, "label": "set A (low quality)"},
+        "B": {"teeth": (17, 38), "grade": 7, "label": "set B (high quality)"}}
+SETTLE = 0.3
+MOTOR = 2 * math.pi * 40
+INDICATORS = ["rms", "kurtosis", "crest_factor", "fm0", "fm4", "m6a", "m8a", "energy_ratio"]
+# What the paper found (§4.2): the smallest severity at which the fault shows.
+PAPER = {"A": {"simulation": "LQF1 masked", "experiment": "F3"}, "B": {"simulation": "F1", "experiment": "F1"}}
+
+
+def contact_laws(fmu=FMU):
+    """The study's contact laws, {name: start values}, built from the FMU's ContactModel
+    enumeration: each law of the table, and the unilateral law once more without corner contact."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu))
+    items = next(t.items for t in md.typeDefinitions if t.name == "ContactModel")
+    laws = {}
+    for item in items:
+        value = int(item.value)
+        if item.name == "unilateral":
+            laws["unilateral"] = {"mesh.contact_model": value, "mesh.corner_contact": True}
+            laws["unilateral-no-corner"] = {"mesh.contact_model": value, "mesh.corner_contact": False}
+        else:
+            laws[item.name] = {"mesh.contact_model": value, "mesh.corner_contact": False}
+    return laws
+
+
+LAW_LABELS = {"unilateral": "unilateral + corner contact (default)", "unilateral-no-corner": "unilateral, no corner contact",
+              "linear": "linear (paper group's code)"}
+
+
+def start_values(gear_set, grade, diameter, seed, set_b=None, extra=None):
+    values = {}
+    if gear_set == "B":
+        values.update(set_b if set_b is not None else json.loads(SET_B.read_text()))
+    values.update({"pinion.grade": grade, "gear.grade": grade, "fault.diameter": diameter, "seed": seed,
+                   "sa.settle_time": SETTLE})
+    values.update(extra or {})
+    return values
+
+
+def duration(gear_set):
+    zp, zg = SETS[gear_set]["teeth"]
+    revolution = 2 * math.pi / (MOTOR * zp / zg)
+    return SETTLE + (zp + 1.05) * revolution  # z_p whole revolutions after the first boundary
+
+
+def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None, law=""):
+    """One run: the FMU's online SA indicators at the end. Cheap: few communication steps."""
+    from fmpy import simulate_fmu
+
+    stop = duration(gear_set)
+    names = ["sa." + k for k in INDICATORS] + ["sa.revolutions"]
+    r = simulate_fmu(fmu, stop_time=stop, output_interval=stop / 20, start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
+                     output=names)
+    row = {"law": law, "set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
+           "revolutions": int(r["sa.revolutions"][-1])}
+    row.update({k: float(r["sa." + k][-1]) for k in INDICATORS})
+    return row
+
+
+def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None, extra=None, signal="vibration.acceleration_y"):
+    """The SA itself (for the figure, or of another signal), from the signal sampled at 25 kHz."""
+    from fmpy import simulate_fmu
+
+    r = simulate_fmu(fmu, stop_time=duration(gear_set), output_interval=4e-5,
+                     start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
+                     output=["gear.angle", signal])
+    i0 = gd.settle_index(r["time"], SETTLE)
+    sa, _ = gd.synchronous_average(r["gear.angle"], r[signal], 1024, r["gear.angle"][i0])
+    return sa
+
+
+def dask_map(fn, jobs, scheduler=None, desc="GearDyn runs"):
+    """fn(*job) for every job on Dask (a LocalCluster unless a scheduler address is given), with a
+    progress bar; results in the order of the jobs."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
+
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        client = Client(LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=None))
+    try:
+        futures = [client.submit(fn, *job, pure=False) for job in jobs]
+        index = {f.key: i for i, f in enumerate(futures)}
+        results = [None] * len(jobs)
+        for fut in tqdm(as_completed(futures), total=len(futures), desc=desc, unit="run"):
+            results[index[fut.key]] = fut.result()
+        return results
+    finally:
+        client.close()
+
+
+def _task(kind, *args):
+    return run_case(*args) if kind == "indicators" else sa_waveform(*args)
+
+
+def detectable(rows, gear_set, grade, indicator, law=None):
+    """Smallest fault whose values all lie outside the range of the healthy values."""
+    def values(case):
+        return [r[indicator] for r in rows if r["set"] == gear_set and r["grade"] == grade and r["case"] == case
+                and (law is None or r.get("law") == law)]
+
+    healthy = values("H")
+    for case, _ in FAULTS[1:]:
+        v = values(case)
+        if v and (min(v) > max(healthy) or max(v) < min(healthy)):
+            return case
+    return "none"
+
+
+def write_outputs(rows, waves, grades_by_set, out, seeds, laws):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "runs.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+
+    # Figure 12: SA of every case, one seed, a row per set, grade and law.
+    combos = [(s, g) for s in SETS for g in grades_by_set[s]]
+    panels = [(s, g, law) for s, g in combos for law in laws]
+    fig, axes = plt.subplots(len(panels), len(FAULTS), figsize=(3 * len(FAULTS), 2.4 * len(panels)), sharex=True, squeeze=False)
+    for i, (s, g, law) in enumerate(panels):
+        lim = max(np.max(np.abs(waves[(law, s, g, c)])) for c, _ in FAULTS)
+        for j, (c, d) in enumerate(FAULTS):
+            sa = waves[(law, s, g, c)]
+            ax = axes[i, j]
+            ax.plot(np.arange(len(sa)) * 360 / len(sa), sa, lw=0.6)
+            ax.set_ylim(-1.05 * lim, 1.05 * lim)
+            ax.set_title(f"{s} DIN {g} {c}" + (f" ({d * 1e3:g} mm)" if d else "") + f"\n{law}", fontsize=8)
+            if j == 0:
+                ax.set_ylabel("SA of acc_y [m/s²]")
+            if i == len(panels) - 1:
+                ax.set_xlabel("gear angle [deg]")
+    fig.suptitle("Synchronous average over the gear revolution, seed 0, per contact law (cf. paper Figure 12)")
+    fig.tight_layout()
+    fig.savefig(out / "figure_sa.png", dpi=90)
+    plt.close(fig)
+
+    # Figure 14: RMS against kurtosis over the seeds; a panel per set and law, shared axes per set.
+    fig, axes = plt.subplots(len(laws), len(combos), figsize=(6 * len(combos), 4.2 * len(laws)), squeeze=False)
+    colors = plt.cm.viridis(np.linspace(0, 0.95, len(FAULTS)))
+    for i, law in enumerate(laws):
+        for j, (s, g) in enumerate(combos):
+            ax = axes[i, j]
+            for (c, d), col in zip(FAULTS, colors):
+                sel = [r for r in rows if r["law"] == law and r["set"] == s and r["grade"] == g and r["case"] == c]
+                ax.scatter([r["kurtosis"] for r in sel], [r["rms"] for r in sel], color=col, s=18, label=c + (f" {d * 1e3:g} mm" if d else " healthy"))
+            ax.set_xscale("log")
+            ax.set_xlabel("kurtosis of SA")
+            ax.set_ylabel("RMS of SA [m/s²]")
+            ax.set_title(f"{SETS[s]['label']}, DIN {g}, {seeds} seeds\n{LAW_LABELS.get(law, law)}", fontsize=10)
+            ax.legend(fontsize=7)
+    fig.suptitle("RMS against kurtosis of the SA (cf. paper Figure 14)")
+    fig.tight_layout()
+    fig.savefig(out / "figure_rms_kurtosis.png", dpi=90)
+    plt.close(fig)
+
+    # Detectability table: a column per law.
+    table = []
+    for s, g in combos:
+        for ind in INDICATORS:
+            row = {"set": s, "grade": g, "indicator": ind}
+            row.update({law: detectable(rows, s, g, ind, law) for law in laws})
+            paper = PAPER[s] if g == SETS[s]["grade"] else {"simulation": "", "experiment": ""}
+            row.update({"paper_simulation": paper["simulation"], "paper_experiment": paper["experiment"]})
+            table.append(row)
+    with open(out / "detectability.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(table[0].keys()))
+        w.writeheader()
+        w.writerows(table)
+    lines = [f"Smallest fault whose {seeds} values all lie outside the {seeds} healthy values (GearDyn, per contact law), "
+             "beside the paper's findings (§4.2: simulation masked LQF1; experiments showed HQ from F1, LQ from F3).", "",
+             "| set | DIN | indicator | " + " | ".join(f"GearDyn, {law}" for law in laws) + " | paper, simulation | paper, experiment |",
+             "|---|---|---|" + "---|" * len(laws) + "---|---|"]
+    for t in table:
+        lines.append(f"| {t['set']} | {t['grade']} | {t['indicator']} | " + " | ".join(t[law] for law in laws)
+                     + f" | {t['paper_simulation']} | {t['paper_experiment']} |")
+    md = "\n".join(lines) + "\n"
+
+    # Probability of detection at a false-alarm rate fixed on the healthy runs (kurtosis).
+    if seeds >= 20:
+        far = 0.05
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        styles = ["o-", "s--", "^:"]
+        pod_lines = ["", f"Probability of detection by kurtosis at {far:.0%} false alarms ({seeds} seeds):", "",
+                     "| law | set | DIN | " + " | ".join(c for c, _ in FAULTS[1:]) + " |", "|---|---|---|" + "---|" * (len(FAULTS) - 1)]
+        for law, style in zip(laws, styles):
+            for s, g in combos:
+                healthy = [r["kurtosis"] for r in rows if r["law"] == law and r["set"] == s and r["grade"] == g and r["case"] == "H"]
+                thr = float(np.quantile(healthy, 1 - far))
+                ds, pod = [], []
+                for c, d in FAULTS[1:]:
+                    v = [r["kurtosis"] for r in rows if r["law"] == law and r["set"] == s and r["grade"] == g and r["case"] == c]
+                    ds.append(d * 1e3)
+                    pod.append(float(np.mean(np.array(v) > thr)))
+                ax.plot(ds, pod, style, label=f"set {s}, DIN {g}, {law}")
+                pod_lines.append(f"| {law} | {s} | {g} | " + " | ".join(f"{x:.2f}" for x in pod) + " |")
+        ax.set_xlabel("fault diameter [mm]")
+        ax.set_ylabel(f"probability of detection (kurtosis, {far:.0%} false alarms)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(out / "pod.png", dpi=110)
+        plt.close(fig)
+        md += "\n".join(pod_lines) + "\n"
+    (out / "detectability.md").write_text(md)
+    return md
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default=str(ROOT / "out" / "paper_study"))
+    ap.add_argument("--seeds", type=int, default=6, help="gear pairs per case (paper: 6)")
+    ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
+    ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
+    ap.add_argument("--contact", default="all",
+                    help="contact law: all (side by side), unilateral (the default, with corner contact), "
+                         "unilateral-no-corner, or linear (the paper group's published simplification)")
+    ap.add_argument("--fmu", default=str(FMU))
+    args = ap.parse_args(argv)
+    table = contact_laws(args.fmu)
+    if args.contact != "all" and args.contact not in table:
+        ap.error(f"--contact {args.contact}: the FMU knows {', '.join(['all', *table])}")
+    laws = list(table) if args.contact == "all" else [args.contact]
+
+    grades = {s: ([int(g) for g in args.grades.split(",")] if args.grades else [SETS[s]["grade"]]) for s in SETS}
+    set_b = json.loads(SET_B.read_text())
+    jobs = [(law, s, g, c, d, seed) for law in laws for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
+    wave_jobs = [(law, s, g, c, d) for law in laws for s in SETS for g in grades[s] for c, d in FAULTS]
+    t0 = time.time()
+    tasks = [("indicators", args.fmu, s, g, c, d, seed, set_b, table[law], law) for law, s, g, c, d, seed in jobs]
+    tasks += [("waveform", args.fmu, s, g, d, 0, set_b, table[law]) for law, s, g, c, d in wave_jobs]
+    results = dask_map(_task, tasks, args.scheduler)
+    rows = results[: len(jobs)]
+    waves = {(law, s, g, c): w for (law, s, g, c, _), w in zip(wave_jobs, results[len(jobs):])}
+    md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds, laws)
+    print(md)
+    print(f"{len(rows)} runs in {time.time() - t0:.0f} s; wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
