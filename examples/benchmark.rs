@@ -22,6 +22,11 @@ fn main() {
     let t0 = Instant::now();
     let _ = Simulation::new(p.clone()).unwrap();
     let init = t0.elapsed().as_secs_f64();
+    // A study's next seed of the same geometry and fault: the seed-independent tables come from
+    // the process's build cache.
+    let t0 = Instant::now();
+    let _ = Simulation::new(p.clone().with_seed(p.seed + 1)).unwrap();
+    let init_cached = t0.elapsed().as_secs_f64();
     let mut rates = vec![];
     let mut sink = 0.0;
     for _ in 0..repeats {
@@ -38,7 +43,11 @@ fn main() {
     println!("set A, d = 3 mm, solver.step = {h:e} s, outputs at 25 kHz, {repeats} runs of {sim_time} s");
     println!("  median {:.1} simulated s per wall s (min {:.1}, max {:.1})", median, rates[0], rates[repeats - 1]);
     println!("  per internal step {:.1} ns ({:.0} steps per simulated s)", 1e9 / (median / h), 1.0 / h);
-    println!("  initialisation (tables, modes, static start) {:.1} ms", init * 1e3);
+    println!(
+        "  initialisation (tables, modes, static start) {:.1} ms; another seed of the same gears {:.2} ms",
+        init * 1e3,
+        init_cached * 1e3
+    );
     if let Some(kib) = peak_memory_kib() {
         println!("  peak memory (VmHWM) {:.1} MiB", kib as f64 / 1024.0);
     }

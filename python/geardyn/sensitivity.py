@@ -60,9 +60,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     set_b = json.loads(ps.SET_B.read_text())
     t0 = time.time()
-    jobs = [(args.fmu, label, extra, signal, case, d, seed, set_b)
+    jobs = [(label, extra, signal, case, d, seed, set_b)
             for label, extra, signal in VARIANTS for case, d in ps.FAULTS[:2] for seed in range(args.seeds)]
-    rows = ps.dask_map(run, jobs, args.scheduler, desc="sensitivity runs")
+    rows = ps.dask_map(run, jobs, args.fmu, args.scheduler, desc="sensitivity runs")
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "sensitivity.csv", "w", newline="") as f:

@@ -22,7 +22,9 @@ Writes to the output folder (default out/paper_study):
                                              [--contact all|unilateral|unilateral-no-corner|linear]
 
 Runs go on Dask: a LocalCluster on this machine by default, or an existing cluster with
---scheduler (its workers need fmpy and read the FMU from the same path).
+--scheduler ADDRESS. The FMU goes to the workers as bytes; a worker needs this package and fmpy
+installed (README, "Studies on a cluster"), not the repository. Runs go several to a task
+(--batch), and each worker keeps one FMU instance loaded across its runs.
 """
 import argparse
 import csv
@@ -87,14 +89,86 @@ def duration(gear_set):
     return SETTLE + (zp + 1.05) * revolution  # z_p whole revolutions after the first boundary
 
 
+class Runner:
+    """One GearDyn FMU kept loaded in this process: extracted once, instantiated once, and reset
+    between runs, so that a worker pays the extraction, the library load and the model's
+    seed-independent tables (cached inside the FMU, docs/results.md "Speed") once, not per run."""
+
+    def __init__(self, fmu_bytes):
+        import atexit
+        import io
+        import shutil
+        import tempfile
+        import zipfile
+
+        from fmpy import read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        self.dir = tempfile.mkdtemp(prefix="geardyn-fmu-")
+        atexit.register(shutil.rmtree, self.dir, True)
+        with zipfile.ZipFile(io.BytesIO(fmu_bytes)) as z:
+            z.extractall(self.dir)
+        self.md = read_model_description(self.dir)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=self.md.coSimulation.modelIdentifier,
+                               instanceName="geardyn-study")
+        self.slave.instantiate()
+
+    def _set(self, name, value):
+        v = self.vars[name]
+        if v.type == "Real":
+            self.slave.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.slave.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.slave.setBoolean([v.valueReference], [bool(value)])
+        else:
+            raise ValueError(f"{name}: type {v.type} cannot be set here")
+
+    def run(self, start_values, stop, steps, outputs):
+        """One run from t = 0 to stop in `steps` equal communication steps; each output sampled
+        after every step, as {name: array}."""
+        s = self.slave
+        s.reset()
+        s.setupExperiment(startTime=0.0, stopTime=stop)
+        for name, value in start_values.items():
+            self._set(name, value)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        reals = [n for n in outputs if self.vars[n].type == "Real"]
+        ints = [n for n in outputs if n not in reals]
+        rv, iv = [self.vars[n].valueReference for n in reals], [self.vars[n].valueReference for n in ints]
+        rec = {n: np.empty(steps) for n in outputs}
+        h = stop / steps
+        for k in range(steps):
+            s.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+            for n, x in zip(reals, s.getReal(rv) if rv else []):
+                rec[n][k] = x
+            for n, x in zip(ints, s.getInteger(iv) if iv else []):
+                rec[n][k] = x
+        s.terminate()
+        rec["time"] = h * np.arange(1, steps + 1)
+        return rec
+
+
+_RUNNERS = {}
+
+
+def runner(fmu):
+    """This process's Runner for an FMU given as its bytes (what Dask workers receive) or a path."""
+    import hashlib
+
+    data = fmu if isinstance(fmu, (bytes, bytearray)) else pathlib.Path(fmu).read_bytes()
+    key = hashlib.sha256(data).hexdigest()
+    if key not in _RUNNERS:
+        _RUNNERS[key] = Runner(bytes(data))
+    return _RUNNERS[key]
+
+
 def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None, law=""):
     """One run: the FMU's online SA indicators at the end. Cheap: few communication steps."""
-    from fmpy import simulate_fmu
-
-    stop = duration(gear_set)
     names = ["sa." + k for k in INDICATORS] + ["sa.revolutions"]
-    r = simulate_fmu(fmu, stop_time=stop, output_interval=stop / 20, start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
-                     output=names)
+    r = runner(fmu).run(start_values(gear_set, grade, diameter, seed, set_b, extra), duration(gear_set), 20, names)
     row = {"law": law, "set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
            "revolutions": int(r["sa.revolutions"][-1])}
     row.update({k: float(r["sa." + k][-1]) for k in INDICATORS})
@@ -103,39 +177,63 @@ def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None,
 
 def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None, extra=None, signal="vibration.acceleration_y"):
     """The SA itself (for the figure, or of another signal), from the signal sampled at 25 kHz."""
-    from fmpy import simulate_fmu
-
-    r = simulate_fmu(fmu, stop_time=duration(gear_set), output_interval=4e-5,
-                     start_values=start_values(gear_set, grade, diameter, seed, set_b, extra),
-                     output=["gear.angle", signal])
+    stop = duration(gear_set)
+    r = runner(fmu).run(start_values(gear_set, grade, diameter, seed, set_b, extra), stop, int(round(stop / 4e-5)), ["gear.angle", signal])
     i0 = gd.settle_index(r["time"], SETTLE)
     sa, _ = gd.synchronous_average(r["gear.angle"], r[signal], 1024, r["gear.angle"][i0])
     return sa
 
 
-def dask_map(fn, jobs, scheduler=None, desc="GearDyn runs"):
-    """fn(*job) for every job on Dask (a LocalCluster unless a scheduler address is given), with a
-    progress bar; results in the order of the jobs."""
+#: wall time of the last dask_map's phases, s (the study prints them)
+TIMES = {}
+
+
+def _batch(fn, fmu, jobs):
+    """A task: several runs on one worker, so that scheduling costs little against model time."""
+    return [fn(fmu, *job) for job in jobs]
+
+
+def dask_map(fn, jobs, fmu, scheduler=None, desc="GearDyn runs", batch=None, after_send=None):
+    """fn(fmu_bytes, *job) for every job on Dask, a LocalCluster unless a scheduler address is
+    given, with a progress bar; results in the order of the jobs.
+
+    The FMU goes to the workers as bytes (scattered once, kept by each worker), so a worker needs
+    this package and fmpy but neither the repository nor a shared file system; `after_send` runs
+    once they hold it. Jobs go `batch` to a task (default: about four tasks per worker)."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
+    data = fmu if isinstance(fmu, (bytes, bytearray)) else pathlib.Path(fmu).read_bytes()
+    t0 = time.time()
     if scheduler:
         client = Client(scheduler)
     else:
         client = Client(LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=None))
+    TIMES["dask start"] = time.time() - t0
+    t0 = time.time()
     try:
-        futures = [client.submit(fn, *job, pure=False) for job in jobs]
+        workers = max(1, len(client.scheduler_info()["workers"]))
+        size = batch or max(1, math.ceil(len(jobs) / (4 * workers)))
+        shared = client.scatter(bytes(data), broadcast=True)
+        if after_send:
+            after_send()
+        chunks = [jobs[i:i + size] for i in range(0, len(jobs), size)]
+        futures = [client.submit(_batch, fn, shared, chunk, pure=False) for chunk in chunks]
         index = {f.key: i for i, f in enumerate(futures)}
-        results = [None] * len(jobs)
-        for fut in tqdm(as_completed(futures), total=len(futures), desc=desc, unit="run"):
-            results[index[fut.key]] = fut.result()
-        return results
+        results = [None] * len(chunks)
+        with tqdm(total=len(jobs), desc=desc, unit="run") as bar:
+            for fut in as_completed(futures):
+                i = index[fut.key]
+                results[i] = fut.result()
+                bar.update(len(chunks[i]))
+        TIMES["runs"] = time.time() - t0
+        return [r for chunk in results for r in chunk]
     finally:
         client.close()
 
 
-def _task(kind, *args):
-    return run_case(*args) if kind == "indicators" else sa_waveform(*args)
+def _task(fmu, kind, *args):
+    return run_case(fmu, *args) if kind == "indicators" else sa_waveform(fmu, *args)
 
 
 def detectable(rows, gear_set, grade, indicator, law=None):
@@ -262,6 +360,7 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, default=6, help="gear pairs per case (paper: 6)")
     ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
     ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
+    ap.add_argument("--batch", type=int, default=None, help="runs per Dask task (default: about four tasks per worker)")
     ap.add_argument("--contact", default="all",
                     help="contact law: all (side by side), unilateral (the default, with corner contact), "
                          "unilateral-no-corner, or linear (the paper group's published simplification)")
@@ -277,14 +376,17 @@ def main(argv=None):
     jobs = [(law, s, g, c, d, seed) for law in laws for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
     wave_jobs = [(law, s, g, c, d) for law in laws for s in SETS for g in grades[s] for c, d in FAULTS]
     t0 = time.time()
-    tasks = [("indicators", args.fmu, s, g, c, d, seed, set_b, table[law], law) for law, s, g, c, d, seed in jobs]
-    tasks += [("waveform", args.fmu, s, g, d, 0, set_b, table[law]) for law, s, g, c, d in wave_jobs]
-    results = dask_map(_task, tasks, args.scheduler)
+    tasks = [("indicators", s, g, c, d, seed, set_b, table[law], law) for law, s, g, c, d, seed in jobs]
+    tasks += [("waveform", s, g, d, 0, set_b, table[law]) for law, s, g, c, d in wave_jobs]
+    results = dask_map(_task, tasks, args.fmu, args.scheduler, batch=args.batch)
     rows = results[: len(jobs)]
     waves = {(law, s, g, c): w for (law, s, g, c, _), w in zip(wave_jobs, results[len(jobs):])}
+    t1 = time.time()
     md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds, laws)
+    TIMES["figures and tables"] = time.time() - t1
     print(md)
-    print(f"{len(rows)} runs in {time.time() - t0:.0f} s; wrote {args.out}")
+    phases = ", ".join(f"{k} {v:.1f} s" for k, v in TIMES.items())
+    print(f"{len(rows)} runs and {len(waves)} waveforms in {time.time() - t0:.0f} s ({phases}); wrote {args.out}")
 
 
 if __name__ == "__main__":

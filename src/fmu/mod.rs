@@ -171,6 +171,7 @@ impl CoSimulation for GearDynFmu {
             INDICES.free();
             TABLE.free();
         }
+        crate::model::simulation::clear_build_cache();
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<(), ModelError> {

@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
+
 from geardyn import diagnostics as gd
 
 N = 1024

@@ -8,6 +8,7 @@ from fmpy import simulate_fmu
 from fmpy.cross_check import validate_result
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
+
 from geardyn import rig
 from geardyn.paths import fmu
 

@@ -9,6 +9,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
+
 from geardyn import diagnostics as gd
 from geardyn import study as ps
 

@@ -117,7 +117,7 @@ impl Simulation {
         let geo = &self.geo;
         let (zp, zg) = (self.params.pinion.teeth as i64, self.params.gear.teeth as i64);
         let alpha = geo.pressure_angle;
-        let nominal = Normal::from_angle(alpha, geo.pinion.base, geo.gear.base);
+        let nominal = self.nominal;
         // Slot 0 holds the pair one base pitch younger than the newest in the path: the next teeth.
         let (mut j, mut k) = ((index + 1).rem_euclid(zp), (index + 1).rem_euclid(zg));
         pos.n = 0;

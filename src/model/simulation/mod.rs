@@ -20,11 +20,13 @@ use super::profile_deviation::ProfileDeviations;
 use super::system::*;
 use super::tooth_fault::{ToothFault, NO_CONTACT};
 
+mod build_cache;
 mod events;
 mod mesh;
 mod outputs;
 mod step;
 
+pub use build_cache::clear_build_cache;
 use mesh::{in_plane_approach, MeshPosition, EMPTY, IN_PLANE};
 pub use mesh::{Normal, PairReport};
 use step::StepCache;
@@ -128,6 +130,8 @@ pub use super::mesh_force::MAX_PAIRS;
 pub struct Simulation {
     params: Parameters,
     geo: Geometry,
+    /// The line of action as a contact normal: fixed, so computed once rather than every step.
+    nominal: Normal,
     stiffness: MeshStiffness,
     profiles: ProfileDeviations,
     fault: Option<ToothFault>,
@@ -177,18 +181,10 @@ impl Simulation {
                 return Err(ParameterError::new(name, v, "a finite number", ""));
             }
         }
-        let geo = Geometry::new(&params)?;
-        let fault = ToothFault::new(&params, &geo)?;
-        let stiffness = MeshStiffness::new(&params, &geo);
+        let build_cache::Shared { geo, fault, stiffness, system, corner } = build_cache::shared(&params)?;
         let profiles = ProfileDeviations::new(&params);
-        let system = System::new(&params, &geo, stiffness.mean);
         let ratio = params.pinion.teeth as f64 / params.gear.teeth as f64;
         let law = ContactLaw { model: params.contact_model, clearance: 2.0 * params.half_backlash };
-        // Corner contact belongs to the unilateral law; the linear law has no contact loss to limit.
-        let corner = (params.corner_contact && law.model == super::parameters::ContactModel::Unilateral).then(|| {
-            let k = (stiffness.pair.eval(geo.s_start), stiffness.pair.eval(geo.s_end));
-            CornerContact::new(&geo, params.module, params.dedendum_coefficient, params.fillet_radius_coefficient, k, fault.as_ref())
-        });
         let bounds = match &corner {
             Some(c) => [-c.approach.reach(), 0.0, geo.length, geo.length + c.recess.reach()],
             None => [0.0, 0.0, geo.length, geo.length],
@@ -221,6 +217,7 @@ impl Simulation {
         };
         let mut sim = Simulation {
             params,
+            nominal: Normal::from_angle(geo.pressure_angle, geo.pinion.base, geo.gear.base),
             geo,
             stiffness,
             profiles,
