@@ -141,12 +141,14 @@ fn instantiate() -> fmi2Component {
         componentEnvironment: std::ptr::null_mut::<c_void>(),
     }));
     let guid = std::ffi::CString::new(guid::<Panicky>()).unwrap();
+    // SAFETY: valid NUL-terminated strings and a callback struct leaked for the test.
     let c = unsafe { imp::instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), callbacks, 0) };
     assert!(!c.is_null());
     c
 }
 
 fn call(c: fmi2Component, f: F, g: impl FnOnce(&mut imp::Instance<Panicky>) -> fmi2Status) -> fmi2Status {
+    // SAFETY: `c` came from `instantiate` and is not freed.
     unsafe { with_instance::<Panicky>(c, "test", f, g) }
 }
 
@@ -167,6 +169,7 @@ fn a_panic_in_the_model_is_caught_logged_and_the_instance_can_be_reset() {
     assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.1, 0.1)), ERROR);
     assert!(logged().contains("caught panic"), "{}", logged());
     assert!(logged().contains("index out of bounds"), "{}", logged());
+    // SAFETY: `c` is a live instance of this model, read only here.
     assert_eq!(unsafe { &*(c as *mut imp::Instance<Panicky>) }.state, State::Error);
     // Further steps are refused as an illegal call sequence, not attempted.
     assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.1, 0.1)), ERROR);
@@ -178,6 +181,7 @@ fn a_panic_in_the_model_is_caught_logged_and_the_instance_can_be_reset() {
     let mut y = [f64::NAN];
     assert_eq!(call(c, F::Get, |i| imp::get_real(i, &[2], &mut y)), OK);
     assert_eq!(y[0], 0.0, "u is back at its start value 0");
+    // SAFETY: `c` came from `instantiate` and is freed once.
     unsafe { imp::free_instance::<Panicky>(c) };
 }
 
@@ -191,6 +195,7 @@ fn the_logger_sees_the_text_through_percent_s() {
     let cats: Vec<&str> = bad.iter().map(|s| s.to_str().unwrap()).collect();
     assert_eq!(call(c, F::SetDebugLogging, |i| imp::set_debug_logging(i, true, &cats)), ERROR);
     assert!(logged().contains("\"%n%s%d\""), "{}", logged());
+    // SAFETY: `c` came from `instantiate` and is freed once.
     unsafe { imp::free_instance::<Panicky>(c) };
 }
 
@@ -203,9 +208,11 @@ fn restoring_a_state_rebuilds_the_model_only_when_its_parameters_differ() {
     assert_eq!(call(c, F::Set, |i| imp::set_real(i, &[1], &[0.5])), OK);
     assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.0, 0.1)), OK);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: `state` is a valid slot.
     assert_eq!(call(c, F::FmuState, |i| unsafe { imp::get_fmu_state(i, &mut state) }), OK);
     assert_eq!(call(c, F::DoStep, |i| imp::do_step(i, 0.1, 0.1)), OK);
     let builds = BUILDS.load(SeqCst);
+    // SAFETY: `state` is a live state of this FMU, not freed.
     assert_eq!(call(c, F::FmuState, |i| unsafe { imp::set_fmu_state(i, state) }), OK);
     assert_eq!(BUILDS.load(SeqCst), builds, "same parameters: the model is reused, not rebuilt");
     let mut y = [0.0];
@@ -216,12 +223,15 @@ fn restoring_a_state_rebuilds_the_model_only_when_its_parameters_differ() {
     assert_eq!(call(d, F::Set, |i| imp::set_real(i, &[3], &[2.0])), OK);
     initialise(d);
     let before = BUILDS.load(SeqCst);
+    // SAFETY: `state` is a live state of this FMU, not freed.
     assert_eq!(call(d, F::FmuState, |i| unsafe { imp::set_fmu_state(i, state) }), OK);
     assert_eq!(BUILDS.load(SeqCst), before + 1);
     let mut v = [0.0; 2];
     assert_eq!(call(d, F::Get, |i| imp::get_real(i, &[2, 3], &mut v)), OK);
     assert_eq!(v, [0.05, 1.0], "the state's output and its parameter k = 1, not d's k = 2");
+    // SAFETY: `state` is a state of this instance, freed once.
     assert_eq!(call(c, F::FmuState, |i| unsafe { imp::free_fmu_state(i, &mut state) }), OK);
+    // SAFETY: the instances came from `instantiate` and are freed once each.
     unsafe {
         imp::free_instance::<Panicky>(c);
         imp::free_instance::<Panicky>(d);

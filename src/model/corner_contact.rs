@@ -38,7 +38,6 @@ pub struct CornerPoint {
 
 /// One side: before A (gear tip corner on the pinion flank) or after E (pinion tip corner on the
 /// gear flank).
-#[derive(Clone)]
 pub struct CornerSide {
     /// Pinion roll range [from, to] of pair positions tabulated (the path end is one of them).
     pub from: f64,
@@ -82,7 +81,6 @@ impl CornerSide {
     }
 }
 
-#[derive(Clone)]
 pub struct CornerContact {
     pub approach: CornerSide,
     pub recess: CornerSide,

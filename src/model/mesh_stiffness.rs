@@ -43,7 +43,6 @@ fn sainsot(row: usize, theta_f: f64, h_f: f64) -> f64 {
 }
 
 /// One tooth of a gear, ready to give its compliance at any contact roll distance.
-#[derive(Clone)]
 pub struct Tooth {
     radii: GearRadii,
     alpha2: f64,
@@ -120,7 +119,6 @@ pub fn hertz_compliance(mat: &Material) -> f64 {
 }
 
 /// Pair stiffness over the path of contact, with its summary figures.
-#[derive(Clone)]
 pub struct MeshStiffness {
     /// k_pair(s) for pinion roll distance s in [s_start, s_end], N/m.
     pub pair: UniformTable,

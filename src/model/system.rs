@@ -50,7 +50,6 @@ pub fn mesh_direction_sc(s: f64, c: f64, pinion_arm: f64, gear_arm: f64) -> Vec1
 }
 
 /// Matrices and mass-normalised modes of the system linearised with the mean mesh stiffness.
-#[derive(Clone)]
 pub struct System {
     pub mass: Vec13,
     /// Stiffness without the mesh: bearings, tilts, shafts.

@@ -19,7 +19,6 @@ const FAULT_POINTS: usize = 4097;
 const ARC_SAMPLES: usize = 360;
 
 /// Fault tables over the faulty pair's pinion roll distance s in [s_start, s_end].
-#[derive(Clone)]
 pub struct ToothFault {
     pub tooth: u32,
     /// Displacement error (<= 0), m. `NO_CONTACT` where no part of the flank can be reached.

@@ -2,10 +2,11 @@
 //! stiffness, modes and corner tables depend on the geometry, the fault and the contact law,
 //! never on the seed, and they are nearly all of a build's cost (83 ms for set A with a 3 mm
 //! fault, 12 ms of it without). A Monte Carlo study builds them again for every seed; from the
-//! cache a build costs its seed's profile deviations and the static start. A cached build is a
-//! clone of a fresh one, so the trajectory is the same bit for bit.
+//! cache a build costs its seed's profile deviations and the static start. Simulations share the
+//! cached tables (Arc), which never change after they are built, so the trajectory is the same
+//! bit for bit whether they came from the cache or not.
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use super::*;
 use crate::model::ContactModel;
@@ -13,11 +14,11 @@ use crate::model::ContactModel;
 /// What a build takes from the cache.
 #[derive(Clone)]
 pub(super) struct Shared {
-    pub(super) geo: Geometry,
-    pub(super) fault: Option<ToothFault>,
-    pub(super) stiffness: MeshStiffness,
-    pub(super) system: System,
-    pub(super) corner: Option<CornerContact>,
+    pub(super) geo: Arc<Geometry>,
+    pub(super) fault: Option<Arc<ToothFault>>,
+    pub(super) stiffness: Arc<MeshStiffness>,
+    pub(super) system: Arc<System>,
+    pub(super) corner: Option<Arc<CornerContact>>,
 }
 
 /// Keyed by the parameters with the seed left out; a few entries, the oldest dropped first.
@@ -34,7 +35,13 @@ fn build(params: &Parameters) -> Result<Shared, ParameterError> {
         let k = (stiffness.pair.eval(geo.s_start), stiffness.pair.eval(geo.s_end));
         CornerContact::new(&geo, params.module, params.dedendum_coefficient, params.fillet_radius_coefficient, k, fault.as_ref())
     });
-    Ok(Shared { geo, fault, stiffness, system, corner })
+    Ok(Shared {
+        geo: Arc::new(geo),
+        fault: fault.map(Arc::new),
+        stiffness: Arc::new(stiffness),
+        system: Arc::new(system),
+        corner: corner.map(Arc::new),
+    })
 }
 
 /// The seed-independent parts for `params`, from the cache or built (and cached).
@@ -53,7 +60,8 @@ pub(super) fn shared(params: &Parameters) -> Result<Shared, ParameterError> {
     Ok(s)
 }
 
-/// Empty the cache and free its tables (the FMU calls it when its library is unloaded).
+/// Empty the cache and free its tables and its own buffer (the FMU calls it when its library is
+/// unloaded: `clear` alone kept the buffer, which leaked at every dlclose).
 pub fn clear_build_cache() {
-    CACHE.lock().unwrap_or_else(|e| e.into_inner()).clear();
+    drop(std::mem::take(&mut *CACHE.lock().unwrap_or_else(|e| e.into_inner())));
 }

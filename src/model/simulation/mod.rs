@@ -129,14 +129,14 @@ pub use super::mesh_force::MAX_PAIRS;
 
 pub struct Simulation {
     params: Parameters,
-    geo: Geometry,
+    geo: std::sync::Arc<Geometry>,
     /// The line of action as a contact normal: fixed, so computed once rather than every step.
     nominal: Normal,
-    stiffness: MeshStiffness,
+    stiffness: std::sync::Arc<MeshStiffness>,
     profiles: ProfileDeviations,
-    fault: Option<ToothFault>,
-    corner: Option<CornerContact>,
-    system: System,
+    fault: Option<std::sync::Arc<ToothFault>>,
+    corner: Option<std::sync::Arc<CornerContact>>,
+    system: std::sync::Arc<System>,
     law: ContactLaw,
     ratio: f64,
     // Per active mode: participation in the nominal mesh direction, the brake torque, the
@@ -261,12 +261,12 @@ impl Simulation {
     }
 
     pub fn tooth_fault(&self) -> Option<&ToothFault> {
-        self.fault.as_ref()
+        self.fault.as_deref()
     }
 
     /// Corner-contact tables (None with `corner_contact` off or the linear law).
     pub fn corner_contact(&self) -> Option<&CornerContact> {
-        self.corner.as_ref()
+        self.corner.as_deref()
     }
 
     pub fn system(&self) -> &System {
