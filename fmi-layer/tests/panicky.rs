@@ -1,36 +1,21 @@
 //! The generic FMI layer with a model that misbehaves: a panic inside the model never crosses
-//! the C boundary, the instance reports it and can be reset. Uses fmi-sys's variadic C logger.
-use std::ffi::c_void;
-use std::sync::{Mutex, OnceLock};
+//! the C boundary, the instance reports it and can be reset. Logs through fmi-sys's variadic C
+//! logger into tests/common's capture.
+use std::sync::OnceLock;
 
-use fmi_layer::fmi2::instance::{self as imp, with_instance, ERROR, OK};
+use fmi_layer::fmi2::instance::{self as imp, ERROR, OK};
 use fmi_layer::fmi2::state_machine::{Function as F, State};
 use fmi_layer::fmi2::sys::*;
 use fmi_layer::*;
 use serde::{Deserialize, Serialize};
 
-static LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
+mod common;
+use common::serial;
+
 static BUILDS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-/// The tests share the build counter and the logger: they run one at a time.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        LOG.lock().unwrap().push(format!("{}", r.args()));
-    }
-    fn flush(&self) {}
-}
 
 fn logged() -> String {
-    LOG.lock().unwrap().join("\n")
+    common::log_text()
 }
 
 /// A model that panics when its input exceeds 1.
@@ -132,24 +117,11 @@ impl CoSimulation for Panicky {
 }
 
 fn instantiate() -> fmi2Component {
-    let _ = log::set_logger(&Capture).map(|_| log::set_max_level(log::LevelFilter::Trace));
-    let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
-        logger: Some(fmi_layer::fmi2::sys::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut::<c_void>(),
-    }));
-    let guid = std::ffi::CString::new(guid::<Panicky>()).unwrap();
-    // SAFETY: valid NUL-terminated strings and a callback struct leaked for the test.
-    let c = unsafe { imp::instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), callbacks, 0) };
-    assert!(!c.is_null());
-    c
+    common::instantiate::<Panicky>()
 }
 
 fn call(c: fmi2Component, f: F, g: impl FnOnce(&mut imp::Instance<Panicky>) -> fmi2Status) -> fmi2Status {
-    // SAFETY: `c` came from `instantiate` and is not freed.
-    unsafe { with_instance::<Panicky>(c, "test", f, g) }
+    common::call::<Panicky>(c, f, g)
 }
 
 fn initialise(c: fmi2Component) {

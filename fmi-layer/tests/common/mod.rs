@@ -31,6 +31,11 @@ impl log::Log for Capture {
     fn flush(&self) {}
 }
 
+/// Everything logged so far (in this test binary).
+pub fn log_text() -> String {
+    LOG.lock().unwrap().join("\n")
+}
+
 /// What was logged since the last call.
 pub fn take_log() -> String {
     std::mem::take(&mut *LOG.lock().unwrap()).join("\n")
