@@ -68,3 +68,11 @@ def test_a_study_on_a_separate_scheduler_and_workers_equals_the_local_cluster(cl
     local = ps.dask_map(ps._task, jobs, fmu("GearDyn"), batch=5)
     assert len(remote) == len(jobs) and remote == local  # dicts of floats: equal means bit for bit
     assert all(r["revolutions"] >= 17 for r in remote)
+
+
+def test_the_study_command_runs_on_that_cluster(cluster, tmp_path):
+    # As the README shows it: geardyn-study --scheduler ADDRESS.
+    ps.main(["--scheduler", cluster, "--seeds", "1", "--contact", "unilateral", "--out", str(tmp_path)])
+    lines = (tmp_path / "runs.csv").read_text().splitlines()
+    assert len(lines) == 1 + 2 * 6  # header + sets x cases, one seed
+    assert (tmp_path / "figure_sa.png").stat().st_size > 0

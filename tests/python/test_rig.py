@@ -104,3 +104,15 @@ def test_the_loop_goes_unstable_past_the_drive_shafts_mode():
     assert not err and sd < 1.0 and abs(mean - rig.SPEED) < 0.005 * rig.SPEED
     mean, sd, err = rows[6e-4]
     assert err or sd > 10 * rows[1e-4][1], rows
+
+
+def test_the_rig_study_command_writes_its_figure_and_table(tmp_path):
+    from geardyn import rig_study
+
+    rig_study.main(["--out", str(tmp_path), "--step", "1e-4", "--no-sweep"])
+    text = (tmp_path / "rig_study.md").read_text()
+    assert (tmp_path / "rig_study.png").stat().st_size > 0
+    rows = [line for line in text.splitlines() if line.startswith("| healthy") or line.startswith("| F3")]
+    assert len(rows) == 4, text
+    for row in rows:
+        assert row.split("|")[3].strip() in ("40.000", "39.999", "40.001"), row  # settled speed, rps
