@@ -57,12 +57,6 @@ pub enum ModelError {
     BadState(String),
 }
 
-impl ModelError {
-    pub fn out_of_range(name: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
-        ModelError::OutOfRange { name: name.into(), value: value.to_string(), allowed: allowed.into(), reason: String::new() }
-    }
-}
-
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

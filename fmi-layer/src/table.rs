@@ -74,17 +74,23 @@ impl Variable {
 
     /// A Real variable (unit "" for none), fixed if a parameter and continuous otherwise, without a
     /// display unit or range (add them with `display` and `range`): short rows for small models.
+    /// `start` is kept for parameters and inputs only: outputs and calculated parameters are
+    /// `initial="calculated"` and carry no start (FMI 2.0 §2.2.7).
     pub const fn real(
         name: &'static str,
         vr: u32,
         causality: Causality,
-        start: Start,
+        start: f64,
         unit: &'static str,
         description: &'static str,
     ) -> Self {
         let variability = match causality {
             Causality::Parameter | Causality::CalculatedParameter => Variability::Fixed,
             Causality::Input | Causality::Output => Variability::Continuous,
+        };
+        let start = match causality {
+            Causality::Parameter | Causality::Input => Start::Real(start),
+            Causality::CalculatedParameter | Causality::Output => Start::None,
         };
         Variable {
             name,

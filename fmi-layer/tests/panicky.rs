@@ -41,45 +41,9 @@ static INFO: ModelInfo = ModelInfo {
 };
 
 static VARS: [Variable; 3] = [
-    Variable {
-        name: "u",
-        vr: 1,
-        ty: VarType::Real,
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        start: Start::Real(0.0),
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "",
-    },
-    Variable {
-        name: "k",
-        vr: 3,
-        ty: VarType::Real,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        start: Start::Real(1.0),
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "",
-    },
-    Variable {
-        name: "y",
-        vr: 2,
-        ty: VarType::Real,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        start: Start::None,
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "",
-    },
+    Variable::real("u", 1, Causality::Input, 0.0, "", ""),
+    Variable::real("k", 3, Causality::Parameter, 1.0, "", ""),
+    Variable::real("y", 2, Causality::Output, 0.0, "", ""),
 ];
 
 impl CoSimulation for Panicky {

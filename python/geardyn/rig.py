@@ -26,9 +26,17 @@ from .paths import ROOT, fmu_build_binary, fmu_dir
 RIG_DIR = ROOT / "examples" / "rig"
 SSP = RIG_DIR / "rig.ssp"
 START_VALUES = RIG_DIR / "GearDyn_rig_start_values.txt"
-#: when the rig has run up and settled (drive ramp 0.5 s, then the speed loop settles): also the
-#: gearbox's sa.settle_time in GearDyn_rig_start_values.txt
-SETTLE = 1.0
+
+
+def _rig_start_values():
+    """GearDyn_rig_start_values.txt as {name: float}: the one place the rig's gearbox start lives."""
+    pairs = (line.split("#")[0].split("=") for line in START_VALUES.read_text().splitlines())
+    return {p[0].strip(): float(p[1]) for p in pairs if len(p) == 2}
+
+
+#: when the rig has run up and settled (drive ramp 0.5 s, then the speed loop settles): the
+#: gearbox's sa.settle_time of GearDyn_rig_start_values.txt, where its online average starts
+SETTLE = _rig_start_values()["sa.settle_time"]
 SPEED = 2 * math.pi * 40
 BRAKE_TORQUE = 10.0
 
@@ -162,19 +170,27 @@ def prescribed(stop, step, gearbox=None, settle=SETTLE):
     return out
 
 
-def torsional_modes(motor_inertia=0.0087, shaft=7.9e3, pinion=6.0e-5, gear=2.6e-3, teeth=(17, 49),
-                    output_shaft=1.9e3, brake_flange=4.5e-3, coupling=3000.0, brake_rotor=0.0087):
+def _starts(fmu_name):
+    """{name: start value} of an FMU's model description."""
+    from fmpy import read_model_description
+
+    return {v.name: float(v.start) for v in read_model_description(str(fmu_dir() / f"{fmu_name}.fmu")).modelVariables
+            if v.start is not None and v.type in ("Real", "Integer")}
+
+
+def torsional_modes():
     """Undamped torsional modes of the rig (Hz), reduced to the input shaft with a rigid mesh:
-    drive rotor - input shaft - pinion and gear - output shaft - flange - coupling - brake rotor.
-    The defaults are the FMUs' (GearDyn set A, Motor, Brake)."""
-    r2 = (teeth[0] / teeth[1]) ** 2
-    j = np.diag([motor_inertia, pinion + gear * r2, brake_flange * r2, brake_rotor * r2])
+    drive rotor - input shaft - pinion and gear - output shaft - flange - coupling - brake rotor,
+    with the inertias and stiffnesses the three FMUs declare as their start values."""
+    g, m, b = _starts("GearDyn"), _starts("Motor"), _starts("Brake")
+    r2 = (g["pinion.teeth"] / g["gear.teeth"]) ** 2
+    j = np.diag([m["inertia"], g["pinion.polar_inertia"] + g["gear.polar_inertia"] * r2, g["brake.inertia"] * r2, b["inertia"] * r2])
     k = np.zeros((4, 4))
-    for a, b, s in [(0, 1, shaft), (1, 2, output_shaft * r2), (2, 3, coupling * r2)]:
+    for a, c, s in [(0, 1, g["pinion.shaft_stiffness"]), (1, 2, g["gear.shaft_stiffness"] * r2), (2, 3, b["coupling_stiffness"] * r2)]:
         k[a, a] += s
-        k[b, b] += s
-        k[a, b] -= s
-        k[b, a] -= s
+        k[c, c] += s
+        k[a, c] -= s
+        k[c, a] -= s
     w2 = np.linalg.eigvals(np.linalg.solve(j, k)).real
     return sorted(math.sqrt(max(x, 0.0)) / (2 * math.pi) for x in w2 if x > 1e-6)
 

@@ -393,8 +393,8 @@ pub fn rows() -> Vec<Variable> {
             start: Start::Real(inputs.motor_speed),
             unit: Some("rad/s"),
             display_unit: Some("rpm"),
-            min: Some(-1e4),
-            max: Some(1e4),
+            min: Some(-Inputs::MAX_MOTOR_SPEED),
+            max: Some(Inputs::MAX_MOTOR_SPEED),
             description: "motor (input shaft) speed, prescribed",
         },
         Variable {
@@ -406,8 +406,8 @@ pub fn rows() -> Vec<Variable> {
             start: Start::Real(inputs.brake_torque),
             unit: Some("N.m"),
             display_unit: None,
-            min: Some(-1e5),
-            max: Some(1e5),
+            min: Some(-Inputs::MAX_BRAKE_TORQUE),
+            max: Some(Inputs::MAX_BRAKE_TORQUE),
             description: "brake load torque on the output shaft (positive opposes rotation)",
         },
     ];

@@ -42,13 +42,10 @@ pub fn take_log() -> String {
 }
 
 pub const VARS: [Variable; 4] = [
-    Variable::real("u", 1, Causality::Input, Start::Real(0.0), "", "input").range(-100.0, 100.0),
-    Variable::real("k", 2, Causality::Parameter, Start::Real(1.0), "", "rate, fixed").range(0.0, 10.0),
-    Variable {
-        variability: Variability::Tunable,
-        ..Variable::real("g", 3, Causality::Parameter, Start::Real(1.0), "", "output gain, tunable")
-    },
-    Variable::real("y", 4, Causality::Output, Start::None, "", "integral of k u, times g"),
+    Variable::real("u", 1, Causality::Input, 0.0, "", "input").range(-100.0, 100.0),
+    Variable::real("k", 2, Causality::Parameter, 1.0, "", "rate, fixed").range(0.0, 10.0),
+    Variable { variability: Variability::Tunable, ..Variable::real("g", 3, Causality::Parameter, 1.0, "", "output gain, tunable") },
+    Variable::real("y", 4, Causality::Output, 0.0, "", "integral of k u, times g"),
 ];
 
 #[derive(Clone, Serialize, Deserialize)]

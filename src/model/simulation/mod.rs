@@ -40,6 +40,13 @@ pub struct Inputs {
     pub brake_torque: f64,
 }
 
+impl Inputs {
+    /// Largest |motor speed|, rad/s, and |brake torque|, N m: the FMU's input ranges, and the
+    /// bounds a restored state's inputs are checked against.
+    pub const MAX_MOTOR_SPEED: f64 = 1e4;
+    pub const MAX_BRAKE_TORQUE: f64 = 1e5;
+}
+
 impl Default for Inputs {
     fn default() -> Self {
         Inputs { motor_speed: 2.0 * PI * 40.0, brake_torque: 10.0 }
@@ -298,16 +305,19 @@ impl Simulation {
             return Err("the state moves modes that no force reaches".into());
         }
         // The inputs the state was stepped with: a speed jump from an absurd one would be absurd.
-        if s.inputs.motor_speed.abs() > 1e4 || s.inputs.brake_torque.abs() > 1e5 {
+        if s.inputs.motor_speed.abs() > Inputs::MAX_MOTOR_SPEED || s.inputs.brake_torque.abs() > Inputs::MAX_BRAKE_TORQUE {
             return Err(format!(
-                "the state's inputs (motor speed {} rad/s, brake torque {} N m) lie beyond the physical bounds (1e4 rad/s, 1e5 N m)",
-                s.inputs.motor_speed, s.inputs.brake_torque
+                "the state's inputs (motor speed {} rad/s, brake torque {} N m) lie beyond the inputs' ranges (±{} rad/s, ±{} N m)",
+                s.inputs.motor_speed,
+                s.inputs.brake_torque,
+                Inputs::MAX_MOTOR_SPEED,
+                Inputs::MAX_BRAKE_TORQUE
             ));
         }
         // Mesh forces (N) and approaches (m) far beyond any gear's: a step from them would send the
         // velocities, and the damping power that squares them, past f64.
-        let forces = s.solution.p.iter().chain(&s.mesh_modal).chain(&s.solution.eval.force);
-        if forces.clone().any(|x| x.abs() > 1e10) || s.solution.y.iter().any(|y| y.abs() > 1.0) {
+        let mut forces = s.solution.p.iter().chain(&s.mesh_modal).chain(&s.solution.eval.force);
+        if forces.any(|x| x.abs() > 1e10) || s.solution.y.iter().any(|y| y.abs() > 1.0) {
             return Err("the state holds mesh forces or approaches beyond the physical bounds (1e10 N, 1 m)".into());
         }
         for d in 0..NDOF {

@@ -6,7 +6,7 @@
 pub mod loading_machine;
 
 use fmi_layer::global::Global;
-use fmi_layer::{Capabilities, Causality, CoSimulation, ModelError, ModelInfo, Start, Unit, Value, Values, Variable, VariableTable};
+use fmi_layer::{Capabilities, Causality, CoSimulation, ModelError, ModelInfo, Unit, Value, Values, Variable, VariableTable};
 use loading_machine::{Brake, BrakeParameters, BrakeState};
 
 use Causality::{CalculatedParameter as Calc, Input, Output, Parameter as Par};
@@ -48,29 +48,29 @@ const PARAMS: &[(&str, Setter)] = &[
     ("initial_speed", |p, x| p.initial_speed = x),
 ];
 
-fn r(name: &'static str, vr: u32, c: Causality, start: f64, unit: &'static str, desc: &'static str) -> Variable {
-    Variable::real(name, vr, c, if c == Par || c == Input { Start::Real(start) } else { Start::None }, unit, desc)
-}
-
 fn rows() -> Vec<Variable> {
     let d = BrakeParameters::default();
     vec![
-        r("speed", 1, Input, 0.0, "rad/s", "speed of the gearbox's output flange (GearDyn brake.speed)").display("rpm").range(-1e4, 1e4),
-        r("torque_setpoint", 10, Par, d.torque_setpoint, "N.m", "load torque the controller holds").range(-1e4, 1e4),
-        r("time_constant", 11, Par, d.time_constant, "s", "time constant of the first-order torque controller")
-            .display("ms")
-            .range(1e-5, 100.0),
-        r("inertia", 12, Par, d.inertia, "kg.m2", "rotor inertia of the loading machine").range(1e-5, 10.0),
-        r("coupling_stiffness", 13, Par, d.coupling_stiffness, "N.m/rad", "torque meter shaft and couplings in series").range(1.0, 1e7),
-        r("coupling_damping_ratio", 14, Par, d.coupling_damping_ratio, "", "damping ratio of the rotor on the coupling").range(0.0, 2.0),
-        r("initial_speed", 15, Par, d.initial_speed, "rad/s", "rotor speed at the start (coupling unloaded)")
+        Variable::real("speed", 1, Input, 0.0, "rad/s", "speed of the gearbox's output flange (GearDyn brake.speed)")
             .display("rpm")
             .range(-1e4, 1e4),
-        r("coupling_damping", 30, Calc, 0.0, "N.m.s/rad", "coupling damping, 2 zeta sqrt(k J)"),
-        r("torque", 100, Output, 0.0, "N.m", "torque applied to the gearbox's output flange (the torque meter's reading)"),
-        r("electromagnetic_torque", 101, Output, 0.0, "N.m", "air-gap torque of the loading machine"),
-        r("rotor_speed", 102, Output, 0.0, "rad/s", "rotor speed of the loading machine").display("rpm"),
-        r("power", 103, Output, 0.0, "W", "torque x speed: power taken from the drivetrain").display("kW"),
+        Variable::real("torque_setpoint", 10, Par, d.torque_setpoint, "N.m", "load torque the controller holds").range(-1e4, 1e4),
+        Variable::real("time_constant", 11, Par, d.time_constant, "s", "time constant of the first-order torque controller")
+            .display("ms")
+            .range(1e-5, 100.0),
+        Variable::real("inertia", 12, Par, d.inertia, "kg.m2", "rotor inertia of the loading machine").range(1e-5, 10.0),
+        Variable::real("coupling_stiffness", 13, Par, d.coupling_stiffness, "N.m/rad", "torque meter shaft and couplings in series")
+            .range(1.0, 1e7),
+        Variable::real("coupling_damping_ratio", 14, Par, d.coupling_damping_ratio, "", "damping ratio of the rotor on the coupling")
+            .range(0.0, 2.0),
+        Variable::real("initial_speed", 15, Par, d.initial_speed, "rad/s", "rotor speed at the start (coupling unloaded)")
+            .display("rpm")
+            .range(-1e4, 1e4),
+        Variable::real("coupling_damping", 30, Calc, 0.0, "N.m.s/rad", "coupling damping, 2 zeta sqrt(k J)"),
+        Variable::real("torque", 100, Output, 0.0, "N.m", "torque applied to the gearbox's output flange (the torque meter's reading)"),
+        Variable::real("electromagnetic_torque", 101, Output, 0.0, "N.m", "air-gap torque of the loading machine"),
+        Variable::real("rotor_speed", 102, Output, 0.0, "rad/s", "rotor speed of the loading machine").display("rpm"),
+        Variable::real("power", 103, Output, 0.0, "W", "torque x speed: power taken from the drivetrain").display("kW"),
     ]
 }
 

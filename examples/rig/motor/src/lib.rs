@@ -45,10 +45,6 @@ pub static INFO: ModelInfo = ModelInfo {
 /// Real parameters: (name, where it goes in the parameter struct).
 type Setter = fn(&mut MotorParameters, f64);
 
-fn r(name: &'static str, vr: u32, c: Causality, start: f64, unit: &'static str, desc: &'static str) -> Variable {
-    Variable::real(name, vr, c, if c == Par || c == Input { Start::Real(start) } else { Start::None }, unit, desc)
-}
-
 const PARAMS: &[(&str, Setter)] = &[
     ("speed_setpoint", |p, x| p.speed_setpoint = x),
     ("ramp_time", |p, x| p.ramp_time = x),
@@ -69,16 +65,25 @@ const PARAMS: &[(&str, Setter)] = &[
 fn rows() -> Vec<Variable> {
     let d = MotorParameters::default();
     vec![
-        r("shaft_torque", 1, Input, 0.0, "N.m", "torque the shaft takes from the rotor (the drivetrain's reaction at the motor flange)")
-            .range(-1e4, 1e4),
-        r("speed_setpoint", 10, Par, d.speed_setpoint, "rad/s", "speed the drive holds after its ramp")
+        Variable::real(
+            "shaft_torque",
+            1,
+            Input,
+            0.0,
+            "N.m",
+            "torque the shaft takes from the rotor (the drivetrain's reaction at the motor flange)",
+        )
+        .range(-1e4, 1e4),
+        Variable::real("speed_setpoint", 10, Par, d.speed_setpoint, "rad/s", "speed the drive holds after its ramp")
             .display("rpm")
             .range(-1000.0, 1000.0),
-        r("ramp_time", 11, Par, d.ramp_time, "s", "set-point ramp from 0 to the set-point (0: a step)").range(0.0, 100.0),
-        r("inertia", 12, Par, d.inertia, "kg.m2", "rotor inertia (catalogue)").range(1e-5, 10.0),
-        r("rated_power", 13, Par, d.rated_power, "W", "rated output power (nameplate)").display("kW").range(1.0, 1e6),
-        r("rated_speed", 14, Par, d.rated_speed, "rad/s", "rated speed on the mains (nameplate)").display("rpm").range(1.0, 1000.0),
-        r("rated_frequency", 15, Par, d.rated_frequency, "Hz", "mains frequency of the rated point").range(1.0, 400.0),
+        Variable::real("ramp_time", 11, Par, d.ramp_time, "s", "set-point ramp from 0 to the set-point (0: a step)").range(0.0, 100.0),
+        Variable::real("inertia", 12, Par, d.inertia, "kg.m2", "rotor inertia (catalogue)").range(1e-5, 10.0),
+        Variable::real("rated_power", 13, Par, d.rated_power, "W", "rated output power (nameplate)").display("kW").range(1.0, 1e6),
+        Variable::real("rated_speed", 14, Par, d.rated_speed, "rad/s", "rated speed on the mains (nameplate)")
+            .display("rpm")
+            .range(1.0, 1000.0),
+        Variable::real("rated_frequency", 15, Par, d.rated_frequency, "Hz", "mains frequency of the rated point").range(1.0, 400.0),
         Variable {
             name: "pole_pairs",
             vr: 16,
@@ -92,8 +97,9 @@ fn rows() -> Vec<Variable> {
             max: Some(12.0),
             description: "pole pairs (2: a 4-pole motor)",
         },
-        r("breakdown_ratio", 17, Par, d.breakdown_ratio, "", "breakdown over rated torque, T_b / T_N (catalogue)").range(1.1, 10.0),
-        r(
+        Variable::real("breakdown_ratio", 17, Par, d.breakdown_ratio, "", "breakdown over rated torque, T_b / T_N (catalogue)")
+            .range(1.1, 10.0),
+        Variable::real(
             "base_frequency",
             18,
             Par,
@@ -102,13 +108,13 @@ fn rows() -> Vec<Variable> {
             "end of the inverter's constant-flux range (87 Hz: a 230 V delta winding on a 400 V inverter)",
         )
         .range(1.0, 1000.0),
-        r("slip_time_constant", 19, Par, d.slip_time_constant, "s", "lag of the slip frequency behind the inverter's command")
+        Variable::real("slip_time_constant", 19, Par, d.slip_time_constant, "s", "lag of the slip frequency behind the inverter's command")
             .display("ms")
             .range(1e-5, 10.0),
-        r("kp", 20, Par, d.kp, "N.m.s/rad", "speed controller: proportional gain").range(0.0, 1e4),
-        r("ki", 21, Par, d.ki, "N.m/rad", "speed controller: integral gain").range(0.0, 1e6),
-        r("torque_limit", 22, Par, d.torque_limit, "N.m", "drive torque limit (kept below breakdown)").range(0.0, 1e5),
-        r(
+        Variable::real("kp", 20, Par, d.kp, "N.m.s/rad", "speed controller: proportional gain").range(0.0, 1e4),
+        Variable::real("ki", 21, Par, d.ki, "N.m/rad", "speed controller: integral gain").range(0.0, 1e6),
+        Variable::real("torque_limit", 22, Par, d.torque_limit, "N.m", "drive torque limit (kept below breakdown)").range(0.0, 1e5),
+        Variable::real(
             "feedforward_inertia",
             24,
             Par,
@@ -117,10 +123,12 @@ fn rows() -> Vec<Variable> {
             "inertia of the ramp's acceleration feed-forward (rotor and driven train, as commissioned)",
         )
         .range(0.0, 100.0),
-        r("initial_speed", 23, Par, d.initial_speed, "rad/s", "rotor speed at the start").display("rpm").range(-1000.0, 1000.0),
-        r("rated_torque", 30, Calc, 0.0, "N.m", "rated torque, rated_power / rated_speed"),
-        r("breakdown_torque", 31, Calc, 0.0, "N.m", "breakdown (pull-out) torque at constant flux"),
-        r(
+        Variable::real("initial_speed", 23, Par, d.initial_speed, "rad/s", "rotor speed at the start")
+            .display("rpm")
+            .range(-1000.0, 1000.0),
+        Variable::real("rated_torque", 30, Calc, 0.0, "N.m", "rated torque, rated_power / rated_speed"),
+        Variable::real("breakdown_torque", 31, Calc, 0.0, "N.m", "breakdown (pull-out) torque at constant flux"),
+        Variable::real(
             "breakdown_slip_frequency",
             32,
             Calc,
@@ -128,13 +136,13 @@ fn rows() -> Vec<Variable> {
             "rad/s",
             "rotor angular frequency at breakdown, from the rated point on Kloss's curve",
         ),
-        r("speed", 100, Output, 0.0, "rad/s", "rotor (shaft) speed").display("rpm"),
-        r("angle", 101, Output, 0.0, "rad", "rotor angle, accumulated"),
-        r("electromagnetic_torque", 102, Output, 0.0, "N.m", "air-gap torque"),
-        r("torque_command", 103, Output, 0.0, "N.m", "speed controller's torque command, limited"),
-        r("speed_reference", 104, Output, 0.0, "rad/s", "ramped set-point").display("rpm"),
-        r("stator_frequency", 105, Output, 0.0, "Hz", "inverter output frequency"),
-        r("shaft_power", 106, Output, 0.0, "W", "shaft_torque x speed: power delivered to the drivetrain").display("kW"),
+        Variable::real("speed", 100, Output, 0.0, "rad/s", "rotor (shaft) speed").display("rpm"),
+        Variable::real("angle", 101, Output, 0.0, "rad", "rotor angle, accumulated"),
+        Variable::real("electromagnetic_torque", 102, Output, 0.0, "N.m", "air-gap torque"),
+        Variable::real("torque_command", 103, Output, 0.0, "N.m", "speed controller's torque command, limited"),
+        Variable::real("speed_reference", 104, Output, 0.0, "rad/s", "ramped set-point").display("rpm"),
+        Variable::real("stator_frequency", 105, Output, 0.0, "Hz", "inverter output frequency"),
+        Variable::real("shaft_power", 106, Output, 0.0, "W", "shaft_torque x speed: power delivered to the drivetrain").display("kW"),
     ]
 }
 
