@@ -138,9 +138,6 @@ fn target_dir() -> PathBuf {
 /// FMU, its start values as a resource.
 fn pack(m: &Model, path: &Path, xml: &str, binary: &[u8], start_values: Option<&str>) -> Result<usize, String> {
     let n = check_model_description(xml)?;
-    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
     let docs = (m.documentation)();
     let mut entries: Vec<(String, &[u8])> = vec![
         ("modelDescription.xml".into(), xml.as_bytes()),
@@ -150,12 +147,23 @@ fn pack(m: &Model, path: &Path, xml: &str, binary: &[u8], start_values: Option<&
     if let Some(text) = start_values {
         entries.push((format!("resources/{}", geardyn::fmi_layer::start_file::FILE), text.as_bytes()));
     }
+    write_zip(path, &entries)?;
+    Ok(n)
+}
+
+/// A zip archive of the entries, deflated; archives inside (FMUs in an SSP) are stored, not
+/// compressed twice.
+fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
     for (name, data) in entries {
-        zip.start_file(name, opts).map_err(|e| e.to_string())?;
+        let o = if name.ends_with(".fmu") { opts.compression_method(zip::CompressionMethod::Stored) } else { opts };
+        zip.start_file(name.as_str(), o).map_err(|e| e.to_string())?;
         zip.write_all(data).map_err(|e| e.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
-    Ok(n)
+    Ok(())
 }
 
 fn run() -> Result<PathBuf, String> {
@@ -192,21 +200,13 @@ fn pack_rig(out_dir: &Path) -> Result<PathBuf, String> {
     case_fmu(&gearbox, &rig.join("GearDyn_rig_start_values.txt"))?;
     let ssd = std::fs::read(rig.join("SystemStructure.ssd")).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
     let path = rig.join("rig.ssp");
-    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
-    let mut entries = vec![("SystemStructure.ssd".to_string(), ssd)];
-    for name in ["Motor.fmu", "Brake.fmu", "GearDyn_rig.fmu"] {
-        let bytes = std::fs::read(out_dir.join(name)).map_err(|e| format!("{name}: {e}"))?;
-        entries.push((format!("resources/{name}"), bytes));
-    }
-    for (name, data) in entries {
-        // FMUs are zip archives already: stored, not compressed twice.
-        let o = if name.ends_with(".fmu") { opts.compression_method(zip::CompressionMethod::Stored) } else { opts };
-        zip.start_file(name, o).map_err(|e| e.to_string())?;
-        zip.write_all(&data).map_err(|e| e.to_string())?;
-    }
-    zip.finish().map_err(|e| e.to_string())?;
+    let fmus: Vec<(&str, Vec<u8>)> = ["Motor.fmu", "Brake.fmu", "GearDyn_rig.fmu"]
+        .into_iter()
+        .map(|name| std::fs::read(out_dir.join(name)).map(|b| (name, b)).map_err(|e| format!("{name}: {e}")))
+        .collect::<Result<_, _>>()?;
+    let mut entries: Vec<(String, &[u8])> = vec![("SystemStructure.ssd".to_string(), ssd.as_slice())];
+    entries.extend(fmus.iter().map(|(name, b)| (format!("resources/{name}"), b.as_slice())));
+    write_zip(&path, &entries)?;
     Ok(path)
 }
 
