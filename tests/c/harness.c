@@ -199,9 +199,12 @@ int main(int argc, char **argv) {
         for (int k = 0; k < n; k++) {
             if (!load(&api, lib) || life_cycle(&api, guid, "c", out)) return 1;
             dlclose(api.lib);
-            if (k == 1) first = rss_kib(); /* after the first cycles' one-time costs */
+            /* After a fifth of the cycles: the first ones raise malloc's high-water mark (the
+             * build cache's tables come and go with each load) by up to ~100 KiB before it
+             * levels off; a leak keeps growing. */
+            if (k == n / 5) first = rss_kib();
         }
-        printf("reload %d cycles: resident set grew by %ld KiB\n", n, rss_kib() - first);
+        printf("reload %d cycles: resident set grew by %ld KiB over the last %d\n", n, rss_kib() - first, n - 1 - n / 5);
         return 0;
     }
     if (strcmp(mode, "threads") == 0) {

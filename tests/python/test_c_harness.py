@@ -33,10 +33,13 @@ def test_threads_give_what_a_serial_run_gives_bit_for_bit(harness):
 
 
 def test_reload_cycles_do_not_grow_the_resident_set(harness):
-    text = run(harness + ["reload", "100"])
+    # 200 cycles, measured over the last 159: malloc's high-water mark climbs for the first few
+    # dozen loads (56-108 KiB over cycles 1-100) and then stays (0 KiB over cycles 100-500); a
+    # leak keeps growing (29 KB of tables per cycle once, 4.6 MB here).
+    text = run(harness + ["reload", "200"])
     grown = int(re.search(r"grew by (-?\d+) KiB", text).group(1))
     print(text)
-    assert grown < 100, text  # was about 2.4 MB: every dlopen/dlclose leaked 29 KB of tables
+    assert grown < 100, text
 
 
 @pytest.mark.parametrize("mode", [["lifecycle"], ["reload", "3"], ["threads", "2"]])
