@@ -5,8 +5,9 @@
 //! step is halved, against the criterion: |change| < 2 % and < 0.1 standard deviations.
 //! A smooth reference (profile errors off, the pair stays in contact) is held to 0.5 %.
 //!
-//! Run: cargo run --release --example convergence [-- STEP ...]   (default 1e-5 down to 1.25e-6)
-//! Environment: SEEDS=n; CONTACT=linear | nocorner; THREADS=n (default: available cores).
+//! Run: cargo run --release --example convergence [-- STEP ...]   (default 1.6e-5 down to 2e-6)
+//! Environment: SEEDS=n; CONTACT=linear | nocorner; ORDER=2 | 3 (solver.order, default 3);
+//! THREADS=n (default: available cores).
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
@@ -40,8 +41,9 @@ fn main() {
     let threads = env("THREADS").map(|s| s.parse().unwrap()).unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let mut steps: Vec<f64> = std::env::args().skip(1).map(|s| s.parse().expect("step in s")).collect();
     if steps.is_empty() {
-        steps = vec![1e-5, 5e-6, 2.5e-6, 1.25e-6];
+        steps = vec![1.6e-5, 8e-6, 4e-6, 2e-6];
     }
+    let order: u32 = env("ORDER").map(|s| s.parse().expect("ORDER: 2 or 3")).unwrap_or(3);
     let law = |p: &mut Parameters| match env("CONTACT").as_deref() {
         Some("linear") => p.contact_model = ContactModel::Linear,
         Some("nocorner") => p.corner_contact = false,
@@ -54,7 +56,10 @@ fn main() {
         ("B F3", Parameters::set_b().with_fault(3e-3), seeds),
         ("A smooth (no profile errors)", Parameters::set_a().with_profile_errors(false), 1),
     ];
-    println!("ensemble step convergence, {seeds} seeds, contact {}", env("CONTACT").unwrap_or("unilateral + corner".into()));
+    println!(
+        "ensemble step convergence, {seeds} seeds, contact {}, solver.order {order}",
+        env("CONTACT").unwrap_or("unilateral + corner".into())
+    );
     for (name, base, n) in cases {
         let mut prev: Option<((f64, f64), (f64, f64))> = None;
         for &h in &steps {
@@ -62,6 +67,7 @@ fn main() {
                 .map(|seed| {
                     let mut p = base.clone().with_seed(seed);
                     p.solver_step = h;
+                    p.solver_order = order;
                     law(&mut p);
                     p
                 })

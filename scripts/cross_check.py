@@ -14,6 +14,8 @@ It writes, for every case of CASES:
         <Case>_out.csv, passed   for the importers FMPy and fmi-rs
 and checks the whole tree with fmpy.cross_check.validate_vendor_repo. --update-references copies
 every _ref.csv to tests/reference/ (after an intended change of behaviour; say why in the commit).
+tests/reference/<release>/ keeps the references of earlier releases, which the current build
+reproduces with that release's solver settings (LEGACY).
 """
 import argparse
 import json
@@ -38,6 +40,9 @@ OUTPUTS = [
     "sa.revolutions", "sa.rms", "sa.kurtosis", "sa.crest_factor", "sa.fm4",
 ]
 OPT = {"StartTime": 0.0, "StopTime": 0.2, "StepSize": 1.25e-4, "RelTol": 1e-6}
+# Earlier releases whose references (tests/reference/<release>/) the current build still
+# reproduces byte for byte, given that release's solver settings as extra start values.
+LEGACY = {"0.1.0": {"solver.order": 2, "solver.step": 2.5e-6}}
 SETTLE = {"sa.settle_time": 0.02}
 
 
@@ -109,6 +114,17 @@ def run_fmpy(fmu, inputs):
     r = simulate_fmu(str(fmu), start_time=OPT["StartTime"], stop_time=OPT["StopTime"], output_interval=OPT["StepSize"],
                      relative_tolerance=OPT["RelTol"], input=signals, output=OUTPUTS)
     return ["time"] + OUTPUTS, [r["time"]] + [r[n] for n in OUTPUTS]
+
+
+def legacy_reference(case, release, out_dir):
+    """The case's reference CSV as `release` wrote it, from the current build run with that
+    release's solver settings (LEGACY). Returns its path under out_dir."""
+    start, inputs = cases(json.loads(SET_B.read_text()))[case]
+    fmu = out_dir / f"{case}_{release}.fmu"
+    pack_case(fmu, start | LEGACY[release])
+    ref = out_dir / f"{case}_{release}_ref.csv"
+    write_csv(ref, *run_fmpy(fmu, inputs))
+    return ref
 
 
 def run_fmi_rs(case_dir, out_csv):

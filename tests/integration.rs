@@ -82,14 +82,19 @@ fn smooth_runs_converge_to_half_a_percent_at_the_default_step() {
 }
 
 #[test]
-fn the_smooth_criterion_bites_at_1e_minus_5_s() {
-    // The same check at 1e-5 s fails (+1.4 % RMS measured): the tests above can fail.
-    let mut p = Parameters::set_a().with_profile_errors(false);
-    p.solver_step = 1e-5;
-    let mut half = p.clone();
-    half.solver_step /= 2.0;
-    let ((r1, _), (r2, _)) = (sa_moments(p), sa_moments(half));
-    assert!((r2 / r1 - 1.0).abs() > 0.005, "RMS {r1} -> {r2}");
+fn the_smooth_criterion_bites_at_larger_steps_and_at_second_order() {
+    // The same check fails at 2e-5 s (kurtosis +1.5 % measured), and at second order already at
+    // 1e-5 s (RMS +1.4 %): the tests above can fail.
+    for (h, order, what) in [(2e-5, 3, 1), (1e-5, 2, 0)] {
+        let mut p = Parameters::set_a().with_profile_errors(false);
+        p.solver_step = h;
+        p.solver_order = order;
+        let mut half = p.clone();
+        half.solver_step /= 2.0;
+        let (a, b) = (sa_moments(p), sa_moments(half));
+        let (x1, x2) = if what == 0 { (a.0, b.0) } else { (a.1, b.1) };
+        assert!((x2 / x1 - 1.0).abs() > 0.005, "h = {h}, order {order}: {x1} -> {x2}");
+    }
 }
 
 /// The in-plane equations of motion in physical coordinates, straight from M, C, K and the
@@ -123,71 +128,96 @@ impl OdeSystem<f64, Y> for Reference<'_> {
     }
 }
 
-fn reference_te(p: &Parameters, t_end: f64) -> f64 {
+/// The reference's transmission error every `dx` up to `t_end`: one integration per interval,
+/// each from where the last ended (the crate's dense output is not accurate enough here).
+fn reference_te(p: &Parameters, t_end: f64, dx: f64) -> Vec<f64> {
     let sim = Simulation::new(p.clone()).unwrap();
     let s = sim.system();
-    let sys = Reference {
-        sim: &sim,
-        m: s.mass_matrix(),
-        c: s.damping_matrix(),
-        k: s.k_support,
-        omega: Inputs::default().motor_speed,
-        brake: 10.0,
-    };
     let (q0, v0) = sim.physical_state();
-    let mut y0 = Y::zeros();
+    let mut y = Y::zeros();
     for (i, &d) in DOFS.iter().enumerate() {
-        y0[i] = q0[d];
-        y0[7 + i] = v0[d];
+        y[i] = q0[d];
+        y[7 + i] = v0[d];
     }
-    // Default safety factors; no stiffness test (the contact modes are stiff next to the first
-    // trial step, which is only a question of cost here), a generous step budget.
-    let mut solver = Dop853::from_param(
-        sys,
-        0.0,
-        t_end,
-        t_end,
-        y0,
-        1e-11,
-        1e-16,
-        0.9,
-        0.0,
-        0.333,
-        6.0,
-        t_end,
-        0.0,
-        10_000_000,
-        u32::MAX,
-        OutputType::Sparse,
-    );
-    solver.integrate().expect("DOP853");
-    let y = solver.y_out().last().unwrap();
-    sim.geometry().pinion.base * y[2] - sim.geometry().gear.base * y[5]
+    let (rp, rg) = (sim.geometry().pinion.base, sim.geometry().gear.base);
+    let n = (t_end / dx).round() as usize;
+    let mut te = vec![];
+    for k in 0..n {
+        let (t0, t1) = (k as f64 * dx, (k + 1) as f64 * dx);
+        let sys = Reference {
+            sim: &sim,
+            m: s.mass_matrix(),
+            c: s.damping_matrix(),
+            k: s.k_support,
+            omega: Inputs::default().motor_speed,
+            brake: 10.0,
+        };
+        // Default safety factors; no stiffness test (the contact modes are stiff next to the
+        // first trial step, which is only a question of cost here), a generous step budget.
+        let mut solver =
+            Dop853::from_param(sys, t0, t1, dx, y, 1e-11, 1e-16, 0.9, 0.0, 0.333, 6.0, dx, 0.0, 10_000_000, u32::MAX, OutputType::Sparse);
+        solver.integrate().expect("DOP853");
+        y = *solver.y_out().last().unwrap();
+        te.push(rp * y[2] - rg * y[5]);
+    }
+    te
 }
 
-fn geardyn_te(p: &Parameters, h: f64, t_end: f64) -> f64 {
+/// GearDyn's transmission error every `dx` up to `t_end`, at solver step h.
+fn geardyn_te(p: &Parameters, h: f64, t_end: f64, dx: f64) -> Vec<f64> {
     let mut q = p.clone();
     q.solver_step = h;
     let mut sim = Simulation::new(q).unwrap();
-    sim.advance(t_end, Inputs::default()).unwrap();
-    sim.outputs().mesh_transmission_error
+    (0..(t_end / dx).round() as usize)
+        .map(|_| {
+            sim.advance(dx, Inputs::default()).unwrap();
+            sim.outputs().mesh_transmission_error
+        })
+        .collect()
+}
+
+/// RMS over the samples of the difference, relative to the reference's RMS.
+fn relative_error(a: &[f64], reference: &[f64]) -> f64 {
+    let d: f64 = a.iter().zip(reference).map(|(x, r)| (x - r).powi(2)).sum();
+    let n: f64 = reference.iter().map(|r| r * r).sum();
+    (d / n).sqrt()
 }
 
 #[test]
 fn agrees_with_an_adaptive_runge_kutta_reference_and_converges_to_it() {
-    // 3 ms from the static start: pairs enter and leave, and with profile errors contact is lost
-    // and regained; with a fault, the faulty pair's turned force line acts too.
-    let t_end = 3e-3;
-    for (name, p) in [("healthy", Parameters::set_a()), ("d = 2.5 mm", Parameters::set_a().with_fault(2.5e-3))] {
-        let reference = reference_te(&p, t_end);
+    // 3.2 ms from the static start, the transmission error compared every 0.32 ms (a whole
+    // number of steps at every h below): pairs enter and leave, with profile errors contact is
+    // lost and regained, and with a fault the faulty pair's turned force line acts too.
+    let (t_end, dx) = (3.2e-3, 3.2e-4);
+    let cases = [
+        ("healthy", Parameters::set_a(), false),
+        ("d = 2.5 mm", Parameters::set_a().with_fault(2.5e-3), true),
+        ("smooth", Parameters::set_a().with_profile_errors(false), true),
+    ];
+    for (name, p, finest) in cases {
+        let reference = reference_te(&p, t_end, dx);
+        assert_eq!(reference.len(), 10);
         let h = p.solver_step;
-        let err = |k: f64| (geardyn_te(&p, k * h, t_end) - reference).abs();
-        let (e4, e1, e_quarter) = (err(4.0), err(1.0), err(0.25));
-        println!("{name}: reference TE {reference:.6e} m; error at 4h {e4:.2e}, h {e1:.2e}, h/4 {e_quarter:.2e}");
-        // At the default step within 0.5 % of the reference; second order: each 4x smaller step
-        // cuts the error by more than 4 (first order would be 4, second 16).
-        assert!(e1 < 5e-3 * reference.abs(), "{name}: error {e1:e} of {reference:e}");
-        assert!(e1 < e4 / 4.0 && e_quarter < e1 / 4.0, "{name}: {e4:e} {e1:e} {e_quarter:e}");
+        let err = |k: f64, order: u32| {
+            let mut q = p.clone();
+            q.solver_order = order;
+            relative_error(&geardyn_te(&q, k * h, t_end, dx), &reference)
+        };
+        let (e4, e1, e_quarter) = (err(4.0, 3), err(1.0, 3), err(0.25, 3));
+        let s1 = err(1.0, 2);
+        println!("{name}: error at 4h {e4:.2e}, h {e1:.2e}, h/4 {e_quarter:.2e}; second order at h {s1:.2e}");
+        // At the default step within 0.5 % of the reference, and several times closer than the
+        // second-order step at the same h (measured 5 to 30 times).
+        assert!(e1 < 5e-3, "{name}: relative error {e1:e}");
+        assert!(e1 < s1 / 3.0, "{name}: third order {e1:e}, second {s1:e}");
+        // Third order: each 4x smaller step cuts the error by more than 16, second order's
+        // factor (measured 37 to 86). The healthy run and the reference part by 7e-5 at the
+        // finest steps of both orders, a floor their different resolution of a grazing contact
+        // leaves, so there only the coarser pair of steps is judged.
+        assert!(e1 < e4 / 16.0, "{name}: {e4:e} -> {e1:e}");
+        if finest {
+            assert!(e_quarter < e1 / 16.0, "{name}: {e1:e} -> {e_quarter:e}");
+        }
     }
 }
 
@@ -199,8 +229,10 @@ fn any_interval_is_split_into_internal_steps() {
     let mut a = Simulation::new(p.clone()).unwrap();
     let mut b = Simulation::new(p.clone()).unwrap();
     a.advance(1e-3, Inputs::default()).unwrap();
-    for _ in 0..400 {
-        b.advance(2.5e-6, Inputs::default()).unwrap();
+    let n = (1e-3 / p.solver_step).round() as usize;
+    assert!(n > 10 && (n as f64 * p.solver_step - 1e-3).abs() < 1e-15, "1 ms is a multiple of the step");
+    for _ in 0..n {
+        b.advance(p.solver_step, Inputs::default()).unwrap();
     }
     assert_eq!(a.outputs().mesh_transmission_error, b.outputs().mesh_transmission_error);
     // An interval shorter than the step and one that is no multiple of it both work and agree

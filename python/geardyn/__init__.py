@@ -4,4 +4,4 @@
 - geardyn.paths: where the built FMUs are;
 - geardyn.rig: the paper's test rig as a co-simulation of Motor, GearDyn and Brake.
 """
-__version__ = "0.1.0"
+__version__ = "0.2.0"

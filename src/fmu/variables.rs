@@ -214,6 +214,14 @@ pub fn parameters() -> Vec<Param> {
             description: "seed of the gear pair's profile deviations (ChaCha8)",
         },
         real!("solver.step", 85, Some("s"), Some("us"), [1e-9, 1e-3], "internal fixed step of the integrator", |p| p.solver_step),
+        int!(
+            "solver.order",
+            86,
+            [2.0, 3.0],
+            "order of the step between events: 3, or 2 (force linear over each step, the method of 0.1.0)",
+            |p| p.solver_order,
+            u32
+        ),
     ]
 }
 

@@ -12,11 +12,11 @@ pub struct StepCoefficients {
 
 type M4 = [[f64; 4]; 4];
 
-fn mul(x: &M4, y: &M4) -> M4 {
-    let mut r = [[0.0; 4]; 4];
-    for i in 0..4 {
-        for k in 0..4 {
-            for j in 0..4 {
+fn mul<const N: usize>(x: &[[f64; N]; N], y: &[[f64; N]; N]) -> [[f64; N]; N] {
+    let mut r = [[0.0; N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            for j in 0..N {
                 r[i][j] += x[i][k] * y[k][j];
             }
         }
@@ -27,27 +27,27 @@ fn mul(x: &M4, y: &M4) -> M4 {
 /// exp(A) by scaling and squaring with a Taylor series. The scaled modal matrix has entries
 /// O(omega h) but for one nilpotent 1, which does not slow the series: so the scaling is chosen
 /// from the norm without it, and for small omega h no squaring is needed.
-fn expm(a: &M4) -> M4 {
+fn expm<const N: usize>(a: &[[f64; N]; N]) -> [[f64; N]; N] {
     let norm = a.iter().take(2).map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
     let s = if norm > 0.25 { (norm / 0.25).log2().ceil() as i32 } else { 0 };
     let scale = 0.5f64.powi(s);
-    let mut x = [[0.0; 4]; 4];
-    for i in 0..4 {
-        for j in 0..4 {
+    let mut x = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..N {
             x[i][j] = a[i][j] * scale;
         }
     }
-    let mut result = [[0.0; 4]; 4];
-    let mut term = [[0.0; 4]; 4];
-    for i in 0..4 {
+    let mut result = [[0.0; N]; N];
+    let mut term = [[0.0; N]; N];
+    for i in 0..N {
         result[i][i] = 1.0;
         term[i][i] = 1.0;
     }
     let terms = if s == 0 && norm < 0.05 { 10 } else { 20 };
     for k in 1..=terms {
         term = mul(&term, &x);
-        for i in 0..4 {
-            for j in 0..4 {
+        for i in 0..N {
+            for j in 0..N {
                 term[i][j] /= k as f64;
                 result[i][j] += term[i][j];
             }
@@ -94,6 +94,43 @@ impl StepCoefficients {
             hk *= h / (k + 1) as f64;
         }
         StepCoefficients { a: phi, b0: [i1[0] - i2[0], i1[1] - i2[1]], b1: i2 }
+    }
+
+    /// End-of-step response (displacement, velocity) from rest to the force s (s - 1),
+    /// s = tau / h: the correction that turns the force linear over the step into the parabola
+    /// through an earlier force too (docs/model.md §7). Closed form where it is well conditioned
+    /// (it cancels as (omega h)^-4), else the power series.
+    pub fn quadratic(&self, omega: f64, zeta: f64, h: f64) -> [f64; 2] {
+        if omega * h >= 0.1 && zeta < 1.0 {
+            // Particular solution of q'' + 2 sigma q' + w^2 q = tau^2: a tau^2 + b tau + c.
+            let (w2, sigma) = (omega * omega, zeta * omega);
+            let qa = 1.0 / w2;
+            let qb = -4.0 * sigma * qa / w2;
+            let qc = -(2.0 * qa + 2.0 * sigma * qb) / w2;
+            let q = qa * h * h + qb * h + qc - self.a[0][0] * qc - self.a[0][1] * qb;
+            let v = 2.0 * qa * h + qb - self.a[1][0] * qc - self.a[1][1] * qb;
+            // s (s - 1) = tau^2 / h^2 - tau / h, and b1 is the response to tau / h.
+            [q / (h * h) - self.b1[0], v / (h * h) - self.b1[1]]
+        } else {
+            // The response to s^2 is sum A^k h^(k+1) 2 / (k+3)!, to s sum A^k h^(k+1) / (k+2)!.
+            let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
+            let mut p = [[1.0, 0.0], [0.0, 1.0]];
+            let mut r = [0.0; 2];
+            let mut hk = h; // h^(k+1) / (k+2)!
+            hk /= 2.0;
+            for k in 0..16 {
+                let c = hk * (2.0 / (k + 3) as f64 - 1.0);
+                for (r, row) in r.iter_mut().zip(&p) {
+                    *r += row[1] * c;
+                }
+                p = [
+                    [p[0][0] * a[0][0] + p[0][1] * a[1][0], p[0][0] * a[0][1] + p[0][1] * a[1][1]],
+                    [p[1][0] * a[0][0] + p[1][1] * a[1][0], p[1][0] * a[0][1] + p[1][1] * a[1][1]],
+                ];
+                hk *= h / (k + 3) as f64;
+            }
+            r
+        }
     }
 
     /// Homogeneous solution plus the particular solution `A + B tau` of the ramp force.
@@ -145,6 +182,49 @@ mod tests {
         let got = c.a[0][0] * q + c.a[0][1] * v + (c.b0[0] + c.b1[0]) * f;
         let want = q + v * h + (f - w * w * q - 2.0 * z * w * v) * h * h / 2.0;
         assert!((got - want).abs() < 1e-14 * want.abs(), "{got:e} {want:e}");
+    }
+
+    /// The response to s (s - 1) by an independent route: the convolution with the impulse
+    /// response e^(-sigma t) sin(wd t) / wd, by composite Simpson on a fine grid.
+    #[test]
+    fn quadratic_response_matches_the_convolution() {
+        // Both branches, either side of the switch at omega h = 0.1.
+        for (w, z, h) in [
+            (4e4f64, 0.05f64, 1e-5f64),
+            (1.2e4, 0.05, 2.5e-6),
+            (6e4, 0.3, 2e-5),
+            (650.0, 0.05, 1e-5),
+            (3e3, 0.05, 1e-4),
+            (1e4, 0.05, 9.99e-6),
+            (1e4, 0.05, 1.001e-5),
+            (1e4, 0.05, 1e-8),
+        ] {
+            let (sigma, wd) = (z * w, w * (1.0 - z * z).sqrt());
+            let n = 20_000;
+            let (mut q, mut v) = (0.0, 0.0);
+            for i in 0..=n {
+                let tau = h * i as f64 / n as f64;
+                let s = tau / h;
+                let f = s * (s - 1.0);
+                let t = h - tau;
+                let g = (-sigma * t).exp() * (wd * t).sin() / wd;
+                let gd = (-sigma * t).exp() * ((wd * t).cos() - sigma / wd * (wd * t).sin());
+                let wt = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                q += wt * g * f;
+                v += wt * gd * f;
+            }
+            let dt = h / n as f64 / 3.0;
+            let got = StepCoefficients::new(w, z, h).quadratic(w, z, h);
+            // Small steps: q -> -h^2/12, v -> -h/6.
+            assert!((got[0] - q * dt).abs() < 1e-9 * h * h, "q at w h = {}: {} vs {}", w * h, got[0], q * dt);
+            assert!((got[1] - v * dt).abs() < 1e-9 * h, "v at w h = {}: {} vs {}", w * h, got[1], v * dt);
+        }
     }
 
     #[test]

@@ -109,11 +109,15 @@ pub struct Parameters {
     pub fault_depth_ratio: f64,
     pub seed: u64,
     pub solver_step: f64,
+    /// Order of the step between events: 3, the force a parabola through the last step's too
+    /// (the default), or 2, the force linear over each step (the only method up to 0.1.0, kept
+    /// so that its results can be reproduced). docs/model.md §7.
+    pub solver_order: u32,
 }
 
 /// Default internal step (docs/model.md §7). Halving it changes the healthy set A SA RMS and kurtosis by
 /// less than 0.5 % (tests/integration.rs); see the README on the faulty cases.
-pub const DEFAULT_SOLVER_STEP: f64 = 2.5e-6;
+pub const DEFAULT_SOLVER_STEP: f64 = 8e-6;
 
 /// Solid disc of the tip radius with the given polar inertia (docs/model.md §6 [choice]).
 pub fn disc_mass(polar_inertia: f64, tip_radius: f64) -> f64 {
@@ -163,6 +167,7 @@ impl Parameters {
             fault_depth_ratio: 0.5,
             seed: 0,
             solver_step: DEFAULT_SOLVER_STEP,
+            solver_order: 3,
         }
     }
 
@@ -297,5 +302,6 @@ pub fn check_ranges(p: &Parameters) -> Result<(), ParameterError> {
     check("fault.diameter", p.fault_diameter, 0.0, 0.1, false, false)?;
     check("fault.tooth", p.fault_tooth as f64, 0.0, p.gear.teeth as f64 - 1.0, false, false)?;
     check("solver.step", p.solver_step, 0.0, 1e-3, true, false)?;
+    check("solver.order", p.solver_order as f64, 2.0, 3.0, false, false)?;
     Ok(())
 }

@@ -68,6 +68,18 @@ def test_references_equal_the_committed_ones_byte_for_byte(tree, case):
     assert xc.validate(fresh, committed) is None
 
 
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("release", sorted(xc.LEGACY))
+def test_earlier_releases_references_are_reproduced_with_their_solver_settings(tree, case, release, tmp_path):
+    # 0.1.0 stepped at second order with 2.5 us: solver.order = 2 and that step give its
+    # references back byte for byte, so a regression suite pinned to it keeps passing.
+    fresh = xc.legacy_reference(case, release, tmp_path)
+    committed = xc.REFERENCE_DIR / release / f"{case}_ref.csv"
+    assert filecmp.cmp(fresh, committed, shallow=False), f"{case}: {release}'s reference is no longer reproduced with {xc.LEGACY[release]}"
+    # And the current default is another trajectory: the settings are what reproduces them.
+    assert not filecmp.cmp(case_dir(tree[0], case) / f"{case}_ref.csv", committed, shallow=False)
+
+
 def test_the_guards_bite(tmp_path):
     committed = xc.REFERENCE_DIR / "SetA_F3_ref.csv"
     ref = xc.read_csv(committed)

@@ -67,7 +67,7 @@ def test_auc():
 
 def test_online_indicators_equal_a_python_sa_of_the_sampled_output(fmu_path):
     # Communication step = solver step: the Python samples are the FMU's internal samples.
-    h, settle, revs = 2.5e-6, 0.05, 3
+    h, settle, revs = 8e-6, 0.05, 3
     stop = settle + (revs + 1.2) * 2 * np.pi / (2 * np.pi * 40 * 17 / 49)
     names = ["sa.revolutions", "sa.rms", "sa.kurtosis", "sa.crest_factor", "sa.fm0", "sa.fm4", "sa.m6a", "sa.m8a", "sa.energy_ratio"]
     r = simulate_fmu(fmu_path, stop_time=stop, output_interval=h, start_values={"fault.diameter": 2.5e-3, "sa.settle_time": settle},

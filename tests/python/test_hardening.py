@@ -74,8 +74,10 @@ def _serialized(md, unzipdir):
 
 def test_crafted_states_are_refused_before_anything_is_stepped(md, unzipdir):
     s, log, data = _serialized(md, unzipdir)
-    # The restored solver.step: the 8 bytes of 2.5e-6 in the state, replaced by 1e-30.
-    step = struct.pack("<d", 2.5e-6)
+    # The restored solver.step: the 8 bytes of the default step in the state (the parameter, and
+    # the last step's length beside it), replaced by 1e-30.
+    default = float(next(v.start for v in md.modelVariables if v.name == "solver.step"))
+    step = struct.pack("<d", default)
     assert data.count(step) >= 1
     tiny = data.replace(step, struct.pack("<d", 1e-30))
     with pytest.raises(FMICallException):

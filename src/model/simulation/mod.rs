@@ -126,6 +126,10 @@ pub struct State {
     pub eta_dot: [f64; NDOF],
     /// Modal mesh force at the current time (the step's starting force).
     pub mesh_modal: [f64; NDOF],
+    /// Modal mesh force at the start of the last step, and that step's length: the history of
+    /// the third-order step (docs/model.md §7). 0 after an event or a change of inputs.
+    pub mesh_modal_prev: [f64; NDOF],
+    pub history_step: f64,
     pub solution: Solution,
     /// Faulty pair's contact angle and fault error at the current time (alpha, 0 when healthy).
     pub fault_angle: f64,
@@ -218,6 +222,8 @@ impl Simulation {
             eta: [0.0; NDOF],
             eta_dot: [0.0; NDOF],
             mesh_modal: [0.0; NDOF],
+            mesh_modal_prev: [0.0; NDOF],
+            history_step: 0.0,
             solution: Solution::default(),
             fault_angle: geo.pressure_angle,
             fault_error: 0.0,
@@ -293,13 +299,26 @@ impl Simulation {
     /// 1e4 m/s or rad/s; far beyond any deflection the model makes). For states from bytes.
     pub fn check_state(&self, s: &State) -> Result<(), String> {
         let na = self.modes.len();
-        let nums = [s.time, s.motor_angle, s.mesh_travel, s.inputs.motor_speed, s.inputs.brake_torque, s.fault_angle, s.fault_error];
-        let arrays = s.eta.iter().chain(&s.eta_dot).chain(&s.mesh_modal).chain(&s.solution.y).chain(&s.solution.p);
+        let nums = [
+            s.time,
+            s.motor_angle,
+            s.history_step,
+            s.mesh_travel,
+            s.inputs.motor_speed,
+            s.inputs.brake_torque,
+            s.fault_angle,
+            s.fault_error,
+        ];
+        let arrays =
+            s.eta.iter().chain(&s.eta_dot).chain(&s.mesh_modal).chain(&s.mesh_modal_prev).chain(&s.solution.y).chain(&s.solution.p);
         if !nums.iter().chain(arrays).all(|x| x.is_finite()) {
             return Err("the model state holds a non-finite number".into());
         }
         if !(s.mesh_travel >= 0.0 && s.mesh_travel < self.geo.base_pitch) {
             return Err(format!("mesh travel {} m in the state lies outside the base pitch", s.mesh_travel));
+        }
+        if s.history_step < 0.0 {
+            return Err(format!("the state's last step length {} s is negative", s.history_step));
         }
         if s.eta[na..].iter().chain(&s.eta_dot[na..]).any(|&x| x != 0.0) {
             return Err("the state moves modes that no force reaches".into());
@@ -316,7 +335,7 @@ impl Simulation {
         }
         // Mesh forces (N) and approaches (m) far beyond any gear's: a step from them would send the
         // velocities, and the damping power that squares them, past f64.
-        let mut forces = s.solution.p.iter().chain(&s.mesh_modal).chain(&s.solution.eval.force);
+        let mut forces = s.solution.p.iter().chain(&s.mesh_modal).chain(&s.mesh_modal_prev).chain(&s.solution.eval.force);
         if forces.any(|x| x.abs() > 1e10) || s.solution.y.iter().any(|y| y.abs() > 1.0) {
             return Err("the state holds mesh forces or approaches beyond the physical bounds (1e10 N, 1 m)".into());
         }

@@ -6,8 +6,25 @@ use super::*;
 pub(super) struct StepCache {
     pub(super) h: f64,
     pub(super) coeff: [StepCoefficients; NDOF],
+    /// Per mode, the end-of-step response to the force s (s - 1), s = tau / h: the correction
+    /// from the force linear over the step to the parabola through the last step's start force
+    /// too (third order). None for the pieces of a split step, which stay linear.
+    pub(super) quad: Option<[[f64; 2]; NDOF]>,
+    /// Compliance of the nominal normal to the end force, sum of b1 b_nom^2, and its part from
+    /// the quadratic correction, sum of quad b_nom^2.
+    pub(super) a00: f64,
+    pub(super) a00_quad: f64,
+}
+
+/// The end-of-step response to the step's end force: what the implicit solve sees.
+pub(super) struct EndWeights {
+    pub(super) end: [[f64; 2]; NDOF],
     pub(super) a00: f64,
 }
+
+/// A history step shorter than this fraction of the step is not used: a parabola through close
+/// points amplifies what the force does beyond second order.
+const MIN_HISTORY_RATIO: f64 = 0.25;
 
 /// A step is split at most this many times at its contact or pair-change events.
 pub(super) const MAX_SPLITS: u32 = 4;
@@ -38,24 +55,35 @@ impl Simulation {
             st.eta[a] = (self.b_brake[a] * tb + fm) / w2[a];
             st.eta_dot[a] = 0.0;
         }
+        st.mesh_modal_prev = st.mesh_modal;
+        st.history_step = 0.0;
         st.solution = sol;
         st.fault_angle = pos.fault_angle;
         st.fault_error = pos.fault_error;
     }
 
-    pub(super) fn fresh_coefficients(&self, h: f64) -> StepCache {
+    /// Coefficients for a step of length h; with `quadratic`, also the third-order correction.
+    pub(super) fn fresh_coefficients(&self, h: f64, quadratic: bool) -> StepCache {
         let zeta = self.system.damping_ratio;
         let mut coeff = [StepCoefficients::default(); NDOF];
         for (c, &i) in coeff.iter_mut().zip(&self.modes) {
             *c = StepCoefficients::new(self.system.omega[i], zeta, h);
         }
         let a00 = coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
-        StepCache { h, coeff, a00 }
+        let quad = quadratic.then(|| {
+            let mut r = [[0.0; 2]; NDOF];
+            for ((r, c), &i) in r.iter_mut().zip(&coeff).zip(&self.modes) {
+                *r = c.quadratic(self.system.omega[i], zeta, h);
+            }
+            r
+        });
+        let a00_quad = quad.map_or(0.0, |r| r.iter().zip(&self.b_nom).map(|(r, b)| r[0] * b * b).sum());
+        StepCache { h, coeff, quad, a00, a00_quad }
     }
 
     pub(super) fn coefficients(&mut self, h: f64) {
         if self.cache.as_ref().is_none_or(|c| c.h != h) {
-            self.cache = Some(self.fresh_coefficients(h));
+            self.cache = Some(self.fresh_coefficients(h, self.params.solver_order == 3));
         }
     }
 
@@ -86,6 +114,10 @@ impl Simulation {
             if !v.is_finite() {
                 return Err(SimError::BadArgument { name, value: v, allowed: "a finite number" });
             }
+        }
+        if inputs != self.state.inputs {
+            // The force's slope may kink here: no parabola across it.
+            self.state.history_step = 0.0;
         }
         let d_omega = inputs.motor_speed - self.state.inputs.motor_speed;
         if d_omega != 0.0 {
@@ -140,12 +172,16 @@ impl Simulation {
     pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32) {
         if depth < MAX_SPLITS {
             if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos) {
-                let first = self.fresh_coefficients(theta * h);
+                let first = self.fresh_coefficients(theta * h, self.params.solver_order == 3);
                 let mut spare = self.spare.take().expect("step buffer");
                 self.substep(&self.state, theta * h, &first, &mut spare);
                 std::mem::swap(&mut self.state, &mut spare.state);
                 std::mem::swap(&mut self.pos, &mut spare.pos);
                 self.spare = Some(spare);
+                // The force is smooth up to the event (the first piece may take the parabola),
+                // not across it: the rest of the step takes it linear, and the step after that
+                // the parabola from the rest on.
+                self.state.history_step = 0.0;
                 if let Some((index, travel)) = kinematic {
                     // Land exactly after the zone change; the displacement is continuous, the
                     // force may jump: start the rest of the step from its right-hand limit.
@@ -154,7 +190,7 @@ impl Simulation {
                     self.refresh_mesh_force();
                 }
                 let rest_h = (1.0 - theta) * h;
-                let rest = self.fresh_coefficients(rest_h);
+                let rest = self.fresh_coefficients(rest_h, false);
                 self.substep(&self.state, rest_h, &rest, &mut next);
                 self.finish_piece(next, rest_h, depth + 1);
                 return;
@@ -209,16 +245,34 @@ impl Simulation {
             st.mesh_travel += pb;
             st.mesh_index -= 1;
         }
+        // The force over the step: the line through its start and end values, plus, where the
+        // last step ended here without an event and was not much shorter, the parabola's
+        // correction through that step's start too. With rho the last step's length over h, the
+        // parabola through f(-rho h), f(0), f(h) adds c s (s - 1) to the line, where
+        // c = (f(-rho h) - f(0) + rho (f(h) - f(0))) / (rho (1 + rho)).
+        let rho = from.history_step / h;
+        let quad = cache.quad.as_ref().filter(|_| (MIN_HISTORY_RATIO..=1.0 / MIN_HISTORY_RATIO).contains(&rho));
+        let (k_prev, k_start, k_end) =
+            if quad.is_some() { (1.0 / (rho * (1.0 + rho)), 1.0 / rho, 1.0 / (1.0 + rho)) } else { (0.0, 0.0, 0.0) };
+        let zero = [[0.0; 2]; NDOF];
+        let r = quad.unwrap_or(&zero);
+        st.mesh_modal_prev = from.mesh_modal;
+        st.history_step = h;
+        let mut w = EndWeights { end: [[0.0; 2]; NDOF], a00: cache.a00 + k_end * cache.a00_quad };
         // Free response: the step with the end-of-step mesh departure force left at zero.
         let mut eta_f = [0.0; NDOF];
         let mut v_f = [0.0; NDOF];
         for a in 0..na {
             let c = &cache.coeff[a];
             let ext = self.b_brake[a] * tb;
-            let f0 = ext + st.mesh_modal[a];
-            eta_f[a] = c.a[0][0] * st.eta[a] + c.a[0][1] * st.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext;
-            v_f[a] = c.a[1][0] * st.eta[a] + c.a[1][1] * st.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext;
+            let (m0, mp) = (from.mesh_modal[a], from.mesh_modal_prev[a]);
+            let f0 = ext + m0;
+            let corr = k_prev * mp - k_start * m0;
+            eta_f[a] = c.a[0][0] * st.eta[a] + c.a[0][1] * st.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext + r[a][0] * corr;
+            v_f[a] = c.a[1][0] * st.eta[a] + c.a[1][1] * st.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext + r[a][1] * corr;
+            w.end[a] = [c.b1[0] + k_end * r[a][0], c.b1[1] + k_end * r[a][1]];
         }
+        let w = &w;
         let pos = &mut *out.pos;
         self.mesh_at_into(st.mesh_index, st.mesh_travel, pos);
         let corners = pos.present[APPROACH] || pos.present[RECESS];
@@ -229,10 +283,9 @@ impl Simulation {
         // The end of the step for a solution: free response plus the departure force's.
         let apply = |st: &mut State, c: &[[f64; NDOF]; MAX_DIRS], sol: &Solution| {
             for a in 0..na {
-                let co = &cache.coeff[a];
                 let fm: f64 = (0..MAX_DIRS).filter(|&d| pos.present[d]).map(|d| c[d][a] * sol.p[d]).sum();
-                st.eta[a] = eta_f[a] + co.b1[0] * fm;
-                st.eta_dot[a] = v_f[a] + co.b1[1] * fm;
+                st.eta[a] = eta_f[a] + w.end[a][0] * fm;
+                st.eta_dot[a] = v_f[a] + w.end[a][1] * fm;
                 st.mesh_modal[a] = fm;
             }
         };
@@ -242,7 +295,7 @@ impl Simulation {
                 *p = EMPTY;
             }
             let present = [true, pos.present[FAULT], false, false];
-            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, &eta_f, cache, &mut c);
+            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, &eta_f, w, &mut c);
             apply(st, &c, &sol);
             let q = IN_PLANE.map(|d| self.dof(d, &st.eta));
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
@@ -250,12 +303,12 @@ impl Simulation {
             }
             let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
             if closed {
-                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, cache, &mut c);
+                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, w, &mut c);
                 apply(st, &c, &sol);
             }
             sol
         } else {
-            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, cache, &mut c);
+            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, w, &mut c);
             apply(st, &c, &sol);
             sol
         };
@@ -273,7 +326,7 @@ impl Simulation {
         present: &[bool; MAX_DIRS],
         normals: &[Normal; MAX_DIRS],
         eta_f: &[f64; NDOF],
-        cache: &StepCache,
+        w: &EndWeights,
         c: &mut [[f64; NDOF]; MAX_DIRS],
     ) -> Solution {
         let na = self.modes.len();
@@ -282,8 +335,7 @@ impl Simulation {
         for d in (0..MAX_DIRS).filter(|&d| present[d]) {
             cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
             for e in (d..MAX_DIRS).filter(|&e| present[e]) {
-                let v =
-                    if d == NOMINAL && e == NOMINAL { cache.a00 } else { (0..na).map(|a| cache.coeff[a].b1[0] * c[d][a] * c[e][a]).sum() };
+                let v = if d == NOMINAL && e == NOMINAL { w.a00 } else { (0..na).map(|a| w.end[a][0] * c[d][a] * c[e][a]).sum() };
                 cp.a[d][e] = v;
                 cp.a[e][d] = v;
             }
