@@ -157,7 +157,10 @@ pub struct Simulation {
     b_brake: Vec<f64>,
     b_speed: Vec<f64>,
     rows: [Vec<f64>; NDOF],
-    cache: Option<StepCache>,
+    // Boxed: a step takes the coefficients out and puts them back, which moves only a pointer.
+    cache: Option<Box<StepCache>>,
+    /// Coefficients of the pieces of a split step, filled in place.
+    piece: Option<Box<StepCache>>,
     /// Zone boundaries in travel space (s - s_start): corner reach before A, the path, corner
     /// reach after E. Without corner contact the outer two equal the inner two.
     bounds: [f64; 4],
@@ -245,6 +248,7 @@ impl Simulation {
             b_speed,
             rows,
             cache: None,
+            piece: Some(Box::new(StepCache::empty())),
             bounds,
             thresholds: bounds.map(|b| b - geo_pb * (b / geo_pb).floor()),
             state: Box::new(state),

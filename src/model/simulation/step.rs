@@ -8,12 +8,19 @@ pub(super) struct StepCache {
     pub(super) coeff: [StepCoefficients; NDOF],
     /// Per mode, the end-of-step response to the force s (s - 1), s = tau / h: the correction
     /// from the force linear over the step to the parabola through the last step's start force
-    /// too (third order). None for the pieces of a split step, which stay linear.
-    pub(super) quad: Option<[[f64; 2]; NDOF]>,
+    /// too (third order). Filled only with `has_quad`; the pieces after an event stay linear.
+    pub(super) quad: [[f64; 2]; NDOF],
+    pub(super) has_quad: bool,
     /// Compliance of the nominal normal to the end force, sum of b1 b_nom^2, and its part from
     /// the quadratic correction, sum of quad b_nom^2.
     pub(super) a00: f64,
     pub(super) a00_quad: f64,
+}
+
+impl StepCache {
+    pub(super) fn empty() -> Self {
+        StepCache { h: 0.0, coeff: [StepCoefficients::default(); NDOF], quad: [[0.0; 2]; NDOF], has_quad: false, a00: 0.0, a00_quad: 0.0 }
+    }
 }
 
 /// The end-of-step response to the step's end force: what the implicit solve sees.
@@ -25,6 +32,11 @@ pub(super) struct EndWeights {
 /// A history step shorter than this fraction of the step is not used: a parabola through close
 /// points amplifies what the force does beyond second order.
 const MIN_HISTORY_RATIO: f64 = 0.25;
+
+/// Whether a last step of `rho` times this one is a history the parabola may use.
+fn usable_history(rho: f64) -> bool {
+    (MIN_HISTORY_RATIO..=1.0 / MIN_HISTORY_RATIO).contains(&rho)
+}
 
 /// A step is split at most this many times at its contact or pair-change events.
 pub(super) const MAX_SPLITS: u32 = 4;
@@ -63,27 +75,28 @@ impl Simulation {
     }
 
     /// Coefficients for a step of length h; with `quadratic`, also the third-order correction.
-    pub(super) fn fresh_coefficients(&self, h: f64, quadratic: bool) -> StepCache {
+    pub(super) fn fill_coefficients(&self, h: f64, quadratic: bool, out: &mut StepCache) {
         let zeta = self.system.damping_ratio;
-        let mut coeff = [StepCoefficients::default(); NDOF];
-        for (c, &i) in coeff.iter_mut().zip(&self.modes) {
+        out.h = h;
+        for (c, &i) in out.coeff.iter_mut().zip(&self.modes) {
             *c = StepCoefficients::new(self.system.omega[i], zeta, h);
         }
-        let a00 = coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
-        let quad = quadratic.then(|| {
-            let mut r = [[0.0; 2]; NDOF];
-            for ((r, c), &i) in r.iter_mut().zip(&coeff).zip(&self.modes) {
+        out.a00 = out.coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
+        out.has_quad = quadratic;
+        out.a00_quad = 0.0;
+        if quadratic {
+            for ((r, c), &i) in out.quad.iter_mut().zip(&out.coeff).zip(&self.modes) {
                 *r = c.quadratic(self.system.omega[i], zeta, h);
             }
-            r
-        });
-        let a00_quad = quad.map_or(0.0, |r| r.iter().zip(&self.b_nom).map(|(r, b)| r[0] * b * b).sum());
-        StepCache { h, coeff, quad, a00, a00_quad }
+            out.a00_quad = out.quad.iter().zip(&self.b_nom).map(|(r, b)| r[0] * b * b).sum();
+        }
     }
 
     pub(super) fn coefficients(&mut self, h: f64) {
         if self.cache.as_ref().is_none_or(|c| c.h != h) {
-            self.cache = Some(self.fresh_coefficients(h, self.params.solver_order == 3));
+            let mut cache = self.cache.take().unwrap_or_else(|| Box::new(StepCache::empty()));
+            self.fill_coefficients(h, self.params.solver_order == 3, &mut cache);
+            self.cache = Some(cache);
         }
     }
 
@@ -172,9 +185,14 @@ impl Simulation {
     pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32) {
         if depth < MAX_SPLITS {
             if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos) {
-                let first = self.fresh_coefficients(theta * h, self.params.solver_order == 3);
+                // The parabola's term only where substep will use it: most first pieces follow
+                // another event or are too short for their history.
+                let first_h = theta * h;
+                let quadratic = self.params.solver_order == 3 && usable_history(self.state.history_step / first_h);
+                let mut piece = self.piece.take().expect("piece coefficients");
+                self.fill_coefficients(first_h, quadratic, &mut piece);
                 let mut spare = self.spare.take().expect("step buffer");
-                self.substep(&self.state, theta * h, &first, &mut spare);
+                self.substep(&self.state, first_h, &piece, &mut spare);
                 std::mem::swap(&mut self.state, &mut spare.state);
                 std::mem::swap(&mut self.pos, &mut spare.pos);
                 self.spare = Some(spare);
@@ -190,8 +208,9 @@ impl Simulation {
                     self.refresh_mesh_force();
                 }
                 let rest_h = (1.0 - theta) * h;
-                let rest = self.fresh_coefficients(rest_h, false);
-                self.substep(&self.state, rest_h, &rest, &mut next);
+                self.fill_coefficients(rest_h, false, &mut piece);
+                self.substep(&self.state, rest_h, &piece, &mut next);
+                self.piece = Some(piece);
                 self.finish_piece(next, rest_h, depth + 1);
                 return;
             }
@@ -251,7 +270,7 @@ impl Simulation {
         // parabola through f(-rho h), f(0), f(h) adds c s (s - 1) to the line, where
         // c = (f(-rho h) - f(0) + rho (f(h) - f(0))) / (rho (1 + rho)).
         let rho = from.history_step / h;
-        let quad = cache.quad.as_ref().filter(|_| (MIN_HISTORY_RATIO..=1.0 / MIN_HISTORY_RATIO).contains(&rho));
+        let quad = Some(&cache.quad).filter(|_| cache.has_quad && usable_history(rho));
         let (k_prev, k_start, k_end) =
             if quad.is_some() { (1.0 / (rho * (1.0 + rho)), 1.0 / rho, 1.0 / (1.0 + rho)) } else { (0.0, 0.0, 0.0) };
         let zero = [[0.0; 2]; NDOF];
