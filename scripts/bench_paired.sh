@@ -3,10 +3,10 @@
 # are built (the baseline in a git worktree under target/bench-baseline), then run alternately,
 # ROUNDS times each, so that the machine's drift hits both alike. Prints each run's figures, the
 # medians and their ratio.
-#   scripts/bench_paired.sh [BASELINE_COMMIT] [ROUNDS]      (default: d966ac8, 5)
+#   scripts/bench_paired.sh [BASELINE_COMMIT] [ROUNDS]      (default: be4c818, the last of 0.1.0; 5)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BASE=${1:-d966ac8}
+BASE=${1:-be4c818}
 ROUNDS=${2:-5}
 WT=target/bench-baseline
 if [ ! -d "$WT/.git" ] && [ ! -f "$WT/.git" ]; then
@@ -19,7 +19,9 @@ echo "building the baseline ($BASE) and the current benchmark"
 cargo build --release -q --example benchmark
 OLD=target/bench-baseline-target/release/examples/benchmark
 NEW=target/release/examples/benchmark
-rate() { "$1" | awk '/median/ {print $2}'; }
+# The first median on the output: the benchmark's own configuration (newer benchmarks also print
+# the previous default's, paired).
+rate() { "$1" | awk '/median/ {for (i = 1; i <= NF; i++) if ($i == "median") {print $(i + 1); exit}}'; }
 old=(); new=()
 for i in $(seq "$ROUNDS"); do
     o=$(rate "$OLD"); n=$(rate "$NEW")

@@ -1,6 +1,7 @@
 //! Exact step of one damped modal oscillator under a force linear over the step (docs/model.md §7,
-//! docs/model.md appendix E): `q'' + 2 zeta w q' + w^2 q = f0 + (f1 - f0) tau / h`. The coefficients depend only
-//! on h, so they are computed once per step length.
+//! docs/model.md appendix E): `q'' + 2 zeta w q' + w^2 q = f0 + (f1 - f0) tau / h`, and its response
+//! to the parabola's term s (s - 1). The coefficients depend only on h, so they are computed once
+//! per step length.
 
 /// `q(h) = a[0][0] q + a[0][1] v + b0[0] f0 + b1[0] f1`, and the same with row 1 for v(h).
 #[derive(Clone, Copy, Debug, Default)]

@@ -115,8 +115,8 @@ pub struct Parameters {
     pub solver_order: u32,
 }
 
-/// Default internal step (docs/model.md §7). Halving it changes the healthy set A SA RMS and kurtosis by
-/// less than 0.5 % (tests/integration.rs); see the README on the faulty cases.
+/// Default internal step (docs/model.md §7): at order 3 the largest step tried that meets both
+/// convergence criteria (the ensembles over seeds, and 0.5 % for a smooth run; tests/integration.rs).
 pub const DEFAULT_SOLVER_STEP: f64 = 8e-6;
 
 /// Solid disc of the tip radius with the given polar inertia (docs/model.md §6 [choice]).

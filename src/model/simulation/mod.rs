@@ -2,9 +2,9 @@
 //! inputs, and reports every output of docs/model.md §8.
 //!
 //! Time integration: the linear system with the mean mesh stiffness is propagated exactly in modal
-//! coordinates (force linear over each step), and the mesh force's departure from that spring is
-//! solved implicitly at the end of each step (`mesh_force::solve`). O(modes) per step and
-//! unconditionally stable.
+//! coordinates (the force over each step a parabola through the last step's too, or a line), and
+//! the mesh force's departure from that spring is solved implicitly at the end of each step
+//! (`mesh_force::solve`). O(modes) per step.
 
 use std::f64::consts::PI;
 
