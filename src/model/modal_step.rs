@@ -13,11 +13,11 @@ pub struct StepCoefficients {
 
 type M4 = [[f64; 4]; 4];
 
-fn mul<const N: usize>(x: &[[f64; N]; N], y: &[[f64; N]; N]) -> [[f64; N]; N] {
-    let mut r = [[0.0; N]; N];
-    for i in 0..N {
-        for k in 0..N {
-            for j in 0..N {
+fn mul(x: &M4, y: &M4) -> M4 {
+    let mut r = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for k in 0..4 {
+            for j in 0..4 {
                 r[i][j] += x[i][k] * y[k][j];
             }
         }
@@ -28,27 +28,27 @@ fn mul<const N: usize>(x: &[[f64; N]; N], y: &[[f64; N]; N]) -> [[f64; N]; N] {
 /// exp(A) by scaling and squaring with a Taylor series. The scaled modal matrix has entries
 /// O(omega h) but for one nilpotent 1, which does not slow the series: so the scaling is chosen
 /// from the norm without it, and for small omega h no squaring is needed.
-fn expm<const N: usize>(a: &[[f64; N]; N]) -> [[f64; N]; N] {
+fn expm(a: &M4) -> M4 {
     let norm = a.iter().take(2).map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
     let s = if norm > 0.25 { (norm / 0.25).log2().ceil() as i32 } else { 0 };
     let scale = 0.5f64.powi(s);
-    let mut x = [[0.0; N]; N];
-    for i in 0..N {
-        for j in 0..N {
+    let mut x = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
             x[i][j] = a[i][j] * scale;
         }
     }
-    let mut result = [[0.0; N]; N];
-    let mut term = [[0.0; N]; N];
-    for i in 0..N {
+    let mut result = [[0.0; 4]; 4];
+    let mut term = [[0.0; 4]; 4];
+    for i in 0..4 {
         result[i][i] = 1.0;
         term[i][i] = 1.0;
     }
     let terms = if s == 0 && norm < 0.05 { 10 } else { 20 };
     for k in 1..=terms {
         term = mul(&term, &x);
-        for i in 0..N {
-            for j in 0..N {
+        for i in 0..4 {
+            for j in 0..4 {
                 term[i][j] /= k as f64;
                 result[i][j] += term[i][j];
             }
@@ -117,8 +117,7 @@ impl StepCoefficients {
             let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
             let mut p = [[1.0, 0.0], [0.0, 1.0]];
             let mut r = [0.0; 2];
-            let mut hk = h; // h^(k+1) / (k+2)!
-            hk /= 2.0;
+            let mut hk = h / 2.0; // h^(k+1) / (k+2)!
             for k in 0..16 {
                 let c = hk * (2.0 / (k + 3) as f64 - 1.0);
                 for (r, row) in r.iter_mut().zip(&p) {
