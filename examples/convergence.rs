@@ -7,7 +7,8 @@
 //!
 //! Run: cargo run --release --example convergence [-- STEP ...]   (default 1.6e-5 down to 2e-6)
 //! Environment: SEEDS=n; CONTACT=linear | nocorner; ORDER=2 | 3 (solver.order, default 3);
-//! THREADS=n (default: available cores).
+//! THREADS=n (default: available cores); CASES=text (only the cases whose name contains it);
+//! ROUGHNESS=n (roughness_points, default 50: fewer points, a slower roughness forcing).
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
@@ -60,7 +61,8 @@ fn main() {
         "ensemble step convergence, {seeds} seeds, contact {}, solver.order {order}",
         env("CONTACT").unwrap_or("unilateral + corner".into())
     );
-    for (name, base, n) in cases {
+    let only = env("CASES");
+    for (name, base, n) in cases.into_iter().filter(|c| only.as_deref().is_none_or(|o| c.0.contains(o))) {
         let mut prev: Option<((f64, f64), (f64, f64))> = None;
         for &h in &steps {
             let sets: Vec<Parameters> = (0..n)
@@ -69,6 +71,9 @@ fn main() {
                     p.solver_step = h;
                     p.solver_order = order;
                     law(&mut p);
+                    if let Some(n) = env("ROUGHNESS") {
+                        p.roughness_points = n.parse().expect("ROUGHNESS: roughness points");
+                    }
                     p
                 })
                 .collect();

@@ -246,3 +246,41 @@ fn any_interval_is_split_into_internal_steps() {
     assert!(c.advance(-1e-3, Inputs::default()).is_err());
     assert!(c.advance(f64::NAN, Inputs::default()).is_err());
 }
+
+#[test]
+fn every_allowed_step_stays_bounded_at_both_orders() {
+    // Coarse steps are inaccurate, not unstable: from 2.5 times the default up to solver.step's
+    // upper bound (1e-3 s), both orders, with impacts (set A F3, set B) and without (smooth). An
+    // unstable step grows without bound; here the gear's mean speed must still follow the motor
+    // through the ratio (its deviation angle stays bounded) and the mesh force stay finite and
+    // within 1000 times the static force (coarse steps overshoot impacts: up to about 170 times
+    // was seen at 8e-5 s, 15 times at the default).
+    let cases = [Parameters::set_a().with_fault(3e-3), Parameters::set_b(), Parameters::set_a().with_profile_errors(false)];
+    for base in cases {
+        let ratio = base.pinion.teeth as f64 / base.gear.teeth as f64;
+        for h in [2e-5, 4e-5, 8e-5, 1.6e-4, 3.2e-4, 6.4e-4, 1e-3] {
+            for order in [2, 3] {
+                let mut p = base.clone();
+                p.solver_step = h;
+                p.solver_order = order;
+                let mut sim = Simulation::new(p).unwrap();
+                let f_static = sim.outputs().mesh_force;
+                let dt = h.max(4e-5);
+                let (mut max_force, mut angle_start) = (0.0f64, None);
+                while sim.time() < 1.0 {
+                    sim.advance(dt, Inputs::default()).unwrap_or_else(|e| panic!("h = {h}, order {order}: {e}"));
+                    let o = sim.outputs();
+                    max_force = max_force.max(o.mesh_force.abs());
+                    if angle_start.is_none() && sim.time() >= 0.5 {
+                        angle_start = Some((sim.time(), o.gear_angle));
+                    }
+                }
+                let (t0, a0) = angle_start.unwrap();
+                let mean_speed = (sim.outputs().gear_angle - a0) / (sim.time() - t0);
+                let rigid = Inputs::default().motor_speed * ratio;
+                assert!((mean_speed / rigid - 1.0).abs() < 1e-3, "h = {h}, order {order}: mean gear speed {mean_speed} against {rigid}");
+                assert!(max_force < 1e3 * f_static, "h = {h}, order {order}: mesh force up to {max_force} N, static {f_static} N");
+            }
+        }
+    }
+}
