@@ -89,14 +89,19 @@ fn main() {
                 } else {
                     dr.abs() < 0.02 && dk.abs() < 0.02 && (rm - pr).abs() < 0.1 * rs && (km - pk).abs() < 0.1 * ks
                 };
-                format!(
-                    "  halved from 2h: RMS {:+.2} % ({:+.2} sd), kurtosis {:+.2} % ({:+.2} sd) {}",
-                    dr * 100.0,
-                    (rm - pr) / rs.max(1e-300),
-                    dk * 100.0,
-                    (km - pk) / ks.max(1e-300),
-                    if ok { "meets" } else { "FAILS" }
-                )
+                let verdict = if ok { "meets" } else { "FAILS" };
+                if smooth {
+                    // One run: no spread over seeds to measure the change against.
+                    format!("  halved from 2h: RMS {:+.2} %, kurtosis {:+.2} % {verdict}", dr * 100.0, dk * 100.0)
+                } else {
+                    format!(
+                        "  halved from 2h: RMS {:+.2} % ({:+.2} sd), kurtosis {:+.2} % ({:+.2} sd) {verdict}",
+                        dr * 100.0,
+                        (rm - pr) / rs,
+                        dk * 100.0,
+                        (km - pk) / ks
+                    )
+                }
             });
             println!(
                 "{name:>28}, h = {h:.3e} s: RMS {rm:.1} ± {rs:.1} m/s², kurtosis {km:.3} ± {ks:.3} ({:.1} s){}",

@@ -157,7 +157,7 @@ pub struct Simulation {
     b_brake: Vec<f64>,
     b_speed: Vec<f64>,
     rows: [Vec<f64>; NDOF],
-    // Boxed: a step takes the coefficients out and puts them back, which moves only a pointer.
+    // Boxed: refilled in place when the step length changes; the step loop only borrows it.
     cache: Option<Box<StepCache>>,
     /// Coefficients of the pieces of a split step, filled in place.
     piece: Option<Box<StepCache>>,

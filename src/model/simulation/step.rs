@@ -175,10 +175,8 @@ impl Simulation {
     /// event (kinematic events exactly, contact events by linear interpolation of the
     /// compression) and the rest is stepped again, up to MAX_SPLITS times.
     pub(super) fn step(&mut self, h: f64) {
-        let cache = self.cache.take().expect("coefficients set");
         let mut next = self.next.take().expect("step buffer");
-        self.substep(&self.state, h, &cache, &mut next);
-        self.cache = Some(cache);
+        self.substep(&self.state, h, self.cache.as_deref().expect("coefficients set"), &mut next);
         self.finish_piece(next, h, 0);
     }
 
