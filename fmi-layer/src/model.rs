@@ -84,6 +84,12 @@ pub trait CoSimulation: Sized + 'static {
     fn build(values: &Values) -> Result<Self, ModelError>;
     /// Write outputs and calculated parameters into `values`.
     fn publish(&self, values: &mut Values);
+    /// Write what a step changes into `values`, after every fmi2DoStep. By default all of
+    /// `publish`; a model whose calculated parameters are fixed once it is built may skip them
+    /// (they were published when it was built or restored).
+    fn publish_outputs(&self, values: &mut Values) {
+        self.publish(values)
+    }
     /// Advance by h > 0 with the inputs in `values`.
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), ModelError>;
     fn snapshot(&self) -> Self::Snapshot;

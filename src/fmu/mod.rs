@@ -108,6 +108,25 @@ pub fn set_b_json() -> String {
     format!("{{\n{}\n}}\n", items.join(",\n"))
 }
 
+impl GearDynFmu {
+    /// Outputs and SA indicators into `values`, and with `calculated` the calculated parameters.
+    fn publish_readings(&self, values: &mut Values, calculated: bool) {
+        let o = self.sim.outputs();
+        for (i, r) in &indices().readings {
+            let v = match r.kind {
+                ReadKind::Real(f) => Value::Real(f(&o)),
+                ReadKind::Integer(f) => Value::Integer(f(&o)),
+                ReadKind::Boolean(f) => Value::Boolean(f(&o)),
+                ReadKind::Calculated(f) if calculated => Value::Real(f(&self.sim)),
+                ReadKind::Calculated(_) => continue,
+                ReadKind::Sa(f) => Value::Real(f(&self.indicators)),
+                ReadKind::SaRevolutions => Value::Integer(self.sa.revolutions() as i32),
+            };
+            values.set(*i, v);
+        }
+    }
+}
+
 /// A refused parameter keeps its name, value and allowed range for the layer's message.
 fn model_error(e: ParameterError) -> ModelError {
     ModelError::OutOfRange { name: e.name, value: e.value.to_string(), allowed: e.allowed, reason: e.reason }
@@ -132,18 +151,12 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn publish(&self, values: &mut Values) {
-        let o = self.sim.outputs();
-        for (i, r) in &indices().readings {
-            let v = match r.kind {
-                ReadKind::Real(f) => Value::Real(f(&o)),
-                ReadKind::Integer(f) => Value::Integer(f(&o)),
-                ReadKind::Boolean(f) => Value::Boolean(f(&o)),
-                ReadKind::Calculated(f) => Value::Real(f(&self.sim)),
-                ReadKind::Sa(f) => Value::Real(f(&self.indicators)),
-                ReadKind::SaRevolutions => Value::Integer(self.sa.revolutions() as i32),
-            };
-            values.set(*i, v);
-        }
+        self.publish_readings(values, true);
+    }
+
+    fn publish_outputs(&self, values: &mut Values) {
+        // The calculated parameters depend on the parameters only: fixed since the build.
+        self.publish_readings(values, false);
     }
 
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), ModelError> {

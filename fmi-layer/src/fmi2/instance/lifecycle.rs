@@ -214,13 +214,13 @@ pub fn do_step<M: CoSimulation>(inst: &mut Instance<M>, t: f64, h: f64) -> fmi2S
             _ => inst.step_size = Some(h),
         }
     }
-    let values = inst.values.clone();
+    // Disjoint borrows of the model and the values: no copy of every variable per step.
     let Some(model) = inst.model.as_mut() else {
         return inst.error("fmi2DoStep: no model (internal)");
     };
-    match model.do_step(h, &values) {
+    match model.do_step(h, &inst.values) {
         Ok(()) => {
-            model.publish(&mut inst.values);
+            model.publish_outputs(&mut inst.values);
             inst.time = t + h;
             OK
         }
