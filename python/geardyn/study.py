@@ -28,6 +28,7 @@ installed (README, "Studies on a cluster"), not the repository. Runs go several 
 """
 import argparse
 import csv
+import ctypes
 import json
 import math
 import os
@@ -138,17 +139,69 @@ class Runner:
         reals = [n for n in outputs if self.vars[n].type == "Real"]
         ints = [n for n in outputs if n not in reals]
         rv, iv = [self.vars[n].valueReference for n in reals], [self.vars[n].valueReference for n in ints]
-        rec = {n: np.empty(steps) for n in outputs}
         h = stop / steps
+        # The same FMI calls as fmpy's doStep / getReal / getInteger, in the same order, but through
+        # arrays built once: fmpy's wrappers build new ctypes arrays and lists per call, 15 us of
+        # each 25 kHz sample, four fifths of a waveform run.
+        call = _RawCalls(s)
+        r_vr, r_val = (ctypes.c_uint * len(rv))(*rv), (ctypes.c_double * len(rv))()
+        i_vr, i_val = (ctypes.c_uint * len(iv))(*iv), (ctypes.c_int * len(iv))()
+        r_rec, i_rec = np.empty((steps, len(rv))), np.empty((steps, len(iv)))
+        r_view, i_view = np.ctypeslib.as_array(r_val), np.ctypeslib.as_array(i_val)
         for k in range(steps):
-            s.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
-            for n, x in zip(reals, s.getReal(rv) if rv else []):
-                rec[n][k] = x
-            for n, x in zip(ints, s.getInteger(iv) if iv else []):
-                rec[n][k] = x
+            call.do_step(k * h, h)
+            if rv:
+                call.get_real(r_vr, r_val)
+                r_rec[k] = r_view
+            if iv:
+                call.get_integer(i_vr, i_val)
+                i_rec[k] = i_view
         s.terminate()
+        rec = {n: r_rec[:, j].copy() for j, n in enumerate(reals)}
+        rec.update({n: i_rec[:, j].copy() for j, n in enumerate(ints)})
         rec["time"] = h * np.arange(1, steps + 1)
         return rec
+
+
+class _RawCalls:
+    """fmi2DoStep, fmi2GetReal and fmi2GetInteger of a loaded fmpy FMU2Slave, called straight
+    through ctypes with the standard's signatures. A status above fmi2Warning raises, as fmpy's
+    wrappers do."""
+
+    def __init__(self, slave):
+        from fmpy.fmi2 import fmi2Component
+
+        self.c = slave.component
+        self.dll = slave.dll
+        sig = {"fmi2DoStep": [fmi2Component, ctypes.c_double, ctypes.c_double, ctypes.c_int],
+               "fmi2GetReal": [fmi2Component, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)],
+               "fmi2GetInteger": [fmi2Component, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_int)]}
+        self.f = {}
+        for name, args in sig.items():
+            # A function object of our own, so fmpy's (with its argument types) stays untouched.
+            f = ctypes.CFUNCTYPE(ctypes.c_int, *args)(ctypes.cast(getattr(self.dll, name), ctypes.c_void_p).value)
+            self.f[name] = f
+
+    @staticmethod
+    def _failed(name, status):
+        from fmpy.fmi1 import FMICallException
+
+        raise FMICallException(function=name, status=status)
+
+    def do_step(self, t, h):
+        status = self.f["fmi2DoStep"](self.c, t, h, 1)
+        if status > 1:
+            self._failed(f"fmi2DoStep(t = {t} s, h = {h} s)", status)
+
+    def get_real(self, vr, values):
+        status = self.f["fmi2GetReal"](self.c, vr, len(vr), values)
+        if status > 1:
+            self._failed("fmi2GetReal", status)
+
+    def get_integer(self, vr, values):
+        status = self.f["fmi2GetInteger"](self.c, vr, len(vr), values)
+        if status > 1:
+            self._failed("fmi2GetInteger", status)
 
 
 _RUNNERS = {}
