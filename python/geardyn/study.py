@@ -126,9 +126,8 @@ class Runner:
         else:
             raise ValueError(f"{name}: type {v.type} cannot be set here")
 
-    def run(self, start_values, stop, steps, outputs):
-        """One run from t = 0 to stop in `steps` equal communication steps; each output sampled
-        after every step, as {name: array}."""
+    def start(self, start_values, stop):
+        """Reset the instance and initialise it for a run from t = 0 to stop."""
         s = self.slave
         s.reset()
         s.setupExperiment(startTime=0.0, stopTime=stop)
@@ -136,6 +135,12 @@ class Runner:
             self._set(name, value)
         s.enterInitializationMode()
         s.exitInitializationMode()
+
+    def run(self, start_values, stop, steps, outputs):
+        """One run from t = 0 to stop in `steps` equal communication steps; each output sampled
+        after every step, as {name: array}."""
+        s = self.slave
+        self.start(start_values, stop)
         reals = [n for n in outputs if self.vars[n].type == "Real"]
         ints = [n for n in outputs if n not in reals]
         rv, iv = [self.vars[n].valueReference for n in reals], [self.vars[n].valueReference for n in ints]

@@ -35,12 +35,7 @@ def test_the_runner_records_what_fmpy_s_own_calls_return_bit_for_bit(fmu_path):
     stop, steps = 0.02, 500
     got = r.run(start, stop, steps, names)
     s = r.slave
-    s.reset()
-    s.setupExperiment(startTime=0.0, stopTime=stop)
-    for name, value in start.items():
-        r._set(name, value)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
+    r.start(start, stop)
     reals = [n for n in names if r.vars[n].type == "Real"]
     ints = [n for n in names if n not in reals]
     want = {n: np.empty(steps) for n in names}
