@@ -62,6 +62,7 @@ fn main() {
         env("CONTACT").unwrap_or("unilateral + corner".into())
     );
     let only = env("CASES");
+    let roughness: Option<u32> = env("ROUGHNESS").map(|n| n.parse().expect("ROUGHNESS: roughness points"));
     for (name, base, n) in cases.into_iter().filter(|c| only.as_deref().is_none_or(|o| c.0.contains(o))) {
         let mut prev: Option<((f64, f64), (f64, f64))> = None;
         for &h in &steps {
@@ -71,8 +72,8 @@ fn main() {
                     p.solver_step = h;
                     p.solver_order = order;
                     law(&mut p);
-                    if let Some(n) = env("ROUGHNESS") {
-                        p.roughness_points = n.parse().expect("ROUGHNESS: roughness points");
+                    if let Some(n) = roughness {
+                        p.roughness_points = n;
                     }
                     p
                 })

@@ -114,6 +114,8 @@ class Runner:
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=self.md.coSimulation.modelIdentifier,
                                instanceName="geardyn-study")
         self.slave.instantiate()
+        # The component survives fmi2Reset: the raw calls are bound once per instance.
+        self.calls = _RawCalls(self.slave)
 
     def _set(self, name, value):
         v = self.vars[name]
@@ -139,16 +141,15 @@ class Runner:
     def run(self, start_values, stop, steps, outputs):
         """One run from t = 0 to stop in `steps` equal communication steps; each output sampled
         after every step, as {name: array}."""
-        s = self.slave
         self.start(start_values, stop)
         reals = [n for n in outputs if self.vars[n].type == "Real"]
         ints = [n for n in outputs if n not in reals]
         rv, iv = [self.vars[n].valueReference for n in reals], [self.vars[n].valueReference for n in ints]
         h = stop / steps
         # The same FMI calls as fmpy's doStep / getReal / getInteger, in the same order, but through
-        # arrays built once: fmpy's wrappers build new ctypes arrays and lists per call, 15 us of
-        # each 25 kHz sample, four fifths of a waveform run.
-        call = _RawCalls(s)
+        # arrays built once: fmpy's wrappers build new ctypes arrays and lists per call, about 3 us
+        # of each 25 kHz sample (a waveform run of set A 0.55 s -> 0.43 s).
+        call = self.calls
         r_vr, r_val = (ctypes.c_uint * len(rv))(*rv), (ctypes.c_double * len(rv))()
         i_vr, i_val = (ctypes.c_uint * len(iv))(*iv), (ctypes.c_int * len(iv))()
         r_rec, i_rec = np.empty((steps, len(rv))), np.empty((steps, len(iv)))
@@ -161,7 +162,7 @@ class Runner:
             if iv:
                 call.get_integer(i_vr, i_val)
                 i_rec[k] = i_view
-        s.terminate()
+        self.slave.terminate()
         rec = {n: r_rec[:, j].copy() for j, n in enumerate(reals)}
         rec.update({n: i_rec[:, j].copy() for j, n in enumerate(ints)})
         rec["time"] = h * np.arange(1, steps + 1)
@@ -177,15 +178,15 @@ class _RawCalls:
         from fmpy.fmi2 import fmi2Component
 
         self.c = slave.component
-        self.dll = slave.dll
-        sig = {"fmi2DoStep": [fmi2Component, ctypes.c_double, ctypes.c_double, ctypes.c_int],
-               "fmi2GetReal": [fmi2Component, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)],
-               "fmi2GetInteger": [fmi2Component, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_int)]}
-        self.f = {}
-        for name, args in sig.items():
+        u, d, i = ctypes.POINTER(ctypes.c_uint), ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
+
+        def bind(name, *args):
             # A function object of our own, so fmpy's (with its argument types) stays untouched.
-            f = ctypes.CFUNCTYPE(ctypes.c_int, *args)(ctypes.cast(getattr(self.dll, name), ctypes.c_void_p).value)
-            self.f[name] = f
+            return ctypes.CFUNCTYPE(ctypes.c_int, *args)(ctypes.cast(getattr(slave.dll, name), ctypes.c_void_p).value)
+
+        self._do_step = bind("fmi2DoStep", fmi2Component, ctypes.c_double, ctypes.c_double, ctypes.c_int)
+        self._get_real = bind("fmi2GetReal", fmi2Component, u, ctypes.c_size_t, d)
+        self._get_integer = bind("fmi2GetInteger", fmi2Component, u, ctypes.c_size_t, i)
 
     @staticmethod
     def _failed(name, status):
@@ -194,17 +195,17 @@ class _RawCalls:
         raise FMICallException(function=name, status=status)
 
     def do_step(self, t, h):
-        status = self.f["fmi2DoStep"](self.c, t, h, 1)
+        status = self._do_step(self.c, t, h, 1)
         if status > 1:
             self._failed(f"fmi2DoStep(t = {t} s, h = {h} s)", status)
 
     def get_real(self, vr, values):
-        status = self.f["fmi2GetReal"](self.c, vr, len(vr), values)
+        status = self._get_real(self.c, vr, len(vr), values)
         if status > 1:
             self._failed("fmi2GetReal", status)
 
     def get_integer(self, vr, values):
-        status = self.f["fmi2GetInteger"](self.c, vr, len(vr), values)
+        status = self._get_integer(self.c, vr, len(vr), values)
         if status > 1:
             self._failed("fmi2GetInteger", status)
 

@@ -59,13 +59,8 @@ def test_the_runner_raises_when_a_step_fails(fmu_path):
 
     # A stop time the run's steps pass: the FMU refuses the step past it with fmi2Error.
     r = ps.runner(fmu_path)
-    calls = ps._RawCalls(r.slave)
-    s = r.slave
-    s.reset()
-    s.setupExperiment(startTime=0.0, stopTime=1e-3)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
-    calls.do_step(0.0, 1e-3)
+    r.start({}, 1e-3)
+    r.calls.do_step(0.0, 1e-3)
     with pytest.raises(FMICallException, match="fmi2DoStep"):
-        calls.do_step(1e-3, 1e-3)
-    s.reset()
+        r.calls.do_step(1e-3, 1e-3)
+    r.slave.reset()
