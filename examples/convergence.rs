@@ -1,17 +1,34 @@
 //! Step convergence of the synchronous-average RMS and kurtosis (docs/model.md §7), on ensembles:
 //! sets A and B, healthy and F3 (d = 3 mm), SEEDS seeds each (default 12); settle 0.3 s, then
 //! z_p gear revolutions of vibration.acceleration_y sampled at 25 kHz. For each step h of the
-//! ladder it prints the seed mean and standard deviation, and the change of the means when the
-//! step is halved, against the criterion: |change| < 2 % and < 0.1 standard deviations.
-//! A smooth reference (profile errors off, the pair stays in contact) is held to 0.5 %.
+//! ladder it prints the seed mean and standard deviation, and, where the ladder also holds 2h,
+//! the change of the means from 2h to h against the criterion: |change| < 2 % and < 0.1
+//! standard deviations. A smooth reference (profile errors off, the pair stays in contact) is
+//! held to 0.5 %.
 //!
-//! Run: cargo run --release --example convergence [-- STEP ...]   (default 1.6e-5 down to 2e-6)
+//! The runs advance by the 4e-5 s sampling interval, which the simulation splits into equal steps
+//! no longer than solver.step: a step that does not divide 4e-5 s runs at the next one that does
+//! (1.6e-5 s at 4e-5/3 s). The ladder prints and compares the step that runs.
+//!
+//! Run: cargo run --release --example convergence [-- STEP ...]
+//! (default 2e-5 1e-5 8e-6 5e-6 4e-6 2e-6: halvings 2e-5 → 1e-5 → 5e-6 and 8e-6 → 4e-6 → 2e-6)
 //! Environment: SEEDS=n; CONTACT=linear | nocorner; ORDER=2 | 3 (solver.order, default 3);
 //! THREADS=n (default: available cores); CASES=text (only the cases whose name contains it);
 //! ROUGHNESS=n (roughness_points, default 50: fewer points, a slower roughness forcing).
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
-use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
+use geardyn::model::{internal_steps, ContactModel, Inputs, Parameters, Simulation};
+
+/// The sampling interval: every run advances by it.
+const SAMPLE: f64 = 4e-5;
+
+/// The internal step that runs for a solver.step of h: the simulation's own split of SAMPLE.
+fn running_step(h: f64) -> f64 {
+    internal_steps(SAMPLE, h).1
+}
+
+/// Mean and standard deviation over the seeds.
+type Moments = (f64, f64);
 
 /// SA RMS and kurtosis of one run, sampled at 25 kHz whatever the solver step.
 pub fn sa_moments(p: Parameters) -> (f64, f64) {
@@ -21,12 +38,12 @@ pub fn sa_moments(p: Parameters) -> (f64, f64) {
     let t_end = settle + revs * 2.0 * std::f64::consts::PI / (Inputs::default().motor_speed * ratio);
     let (mut ang, mut acc) = (vec![], vec![]);
     while sim.time() < t_end {
-        sim.advance(4e-5, Inputs::default()).unwrap();
+        sim.advance(SAMPLE, Inputs::default()).unwrap();
         let o = sim.outputs();
         ang.push(o.gear_angle);
         acc.push(o.vibration_acceleration[1]);
     }
-    let start = ang[(settle / 4e-5) as usize];
+    let start = ang[(settle / SAMPLE) as usize];
     let (sa, _) = synchronous_average(&ang, &acc, 1024, start).unwrap();
     (rms(&sa), kurtosis(&sa))
 }
@@ -42,7 +59,13 @@ fn main() {
     let threads = env("THREADS").map(|s| s.parse().unwrap()).unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let mut steps: Vec<f64> = std::env::args().skip(1).map(|s| s.parse().expect("step in s")).collect();
     if steps.is_empty() {
-        steps = vec![1.6e-5, 8e-6, 4e-6, 2e-6];
+        steps = vec![2e-5, 1e-5, 8e-6, 5e-6, 4e-6, 2e-6];
+    }
+    for &h in &steps {
+        let run = running_step(h);
+        if run != h {
+            println!("solver.step {h:e} s does not divide the {SAMPLE:e} s sampling interval: it runs at {run:.4e} s");
+        }
     }
     let order: u32 = env("ORDER").map(|s| s.parse().expect("ORDER: 2 or 3")).unwrap_or(3);
     let law = |p: &mut Parameters| match env("CONTACT").as_deref() {
@@ -64,7 +87,8 @@ fn main() {
     let only = env("CASES");
     let roughness: Option<u32> = env("ROUGHNESS").map(|n| n.parse().expect("ROUGHNESS: roughness points"));
     for (name, base, n) in cases.into_iter().filter(|c| only.as_deref().is_none_or(|o| c.0.contains(o))) {
-        let mut prev: Option<((f64, f64), (f64, f64))> = None;
+        // Per step run, the moments of RMS and kurtosis, to compare h with 2h.
+        let mut done: Vec<(f64, Moments, Moments)> = vec![];
         for &h in &steps {
             let sets: Vec<Parameters> = (0..n)
                 .map(|seed| {
@@ -82,7 +106,9 @@ fn main() {
             let r = run_all(sets, threads);
             let (rm, rs) = mean_std(&r.iter().map(|x| x.0).collect::<Vec<_>>());
             let (km, ks) = mean_std(&r.iter().map(|x| x.1).collect::<Vec<_>>());
-            let change = prev.map(|((pr, _), (pk, _))| {
+            let run = running_step(h);
+            let twice = done.iter().find(|d| (d.0 / (2.0 * run) - 1.0).abs() < 1e-9);
+            let change = twice.map(|&(_, (pr, _), (pk, _))| {
                 let (dr, dk) = (rm / pr - 1.0, km / pk - 1.0);
                 let smooth = n == 1;
                 let ok = if smooth {
@@ -105,11 +131,11 @@ fn main() {
                 }
             });
             println!(
-                "{name:>28}, h = {h:.3e} s: RMS {rm:.1} ± {rs:.1} m/s², kurtosis {km:.3} ± {ks:.3} ({:.1} s){}",
+                "{name:>28}, h = {run:.3e} s: RMS {rm:.1} ± {rs:.1} m/s², kurtosis {km:.3} ± {ks:.3} ({:.1} s){}",
                 t.elapsed().as_secs_f64(),
                 change.unwrap_or_default()
             );
-            prev = Some(((rm, rs), (km, ks)));
+            done.push((run, (rm, rs), (km, ks)));
         }
     }
 }

@@ -16,4 +16,4 @@ pub mod mesh_force;
 pub mod modal_step;
 pub mod simulation;
 pub mod system;
-pub use simulation::{Inputs, Outputs, SimError, Simulation, State};
+pub use simulation::{internal_steps, Inputs, Outputs, SimError, Simulation, State};

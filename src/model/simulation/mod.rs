@@ -29,6 +29,7 @@ mod step;
 pub use build_cache::clear_build_cache;
 use mesh::{in_plane_approach, MeshPosition, EMPTY, IN_PLANE};
 pub use mesh::{Normal, PairReport};
+pub use step::internal_steps;
 use step::StepCache;
 
 /// Inputs of docs/model.md §8, held constant over an interval.

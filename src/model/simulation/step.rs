@@ -38,6 +38,21 @@ fn usable_history(rho: f64) -> bool {
     (MIN_HISTORY_RATIO..=1.0 / MIN_HISTORY_RATIO).contains(&rho)
 }
 
+/// How an interval `dt` is stepped with `solver_step`: the number of internal steps and their
+/// length. Importers compute communication steps as differences of absolute times, a few ulps off
+/// a multiple of the solver step: within 1e-6 of a step that is the multiple, stepped with
+/// solver.step itself, so the trajectory does not depend on the importer's time arithmetic.
+/// Otherwise the interval is split into equal steps no longer than solver.step.
+pub fn internal_steps(dt: f64, solver_step: f64) -> (u64, f64) {
+    let ratio = dt / solver_step;
+    if ratio.round() >= 1.0 && (ratio - ratio.round()).abs() <= 1e-6 {
+        (ratio.round() as u64, solver_step)
+    } else {
+        let n = ratio.ceil().max(1.0) as u64;
+        (n, dt / n as f64)
+    }
+}
+
 /// A step is split at most this many times at its contact or pair-change events.
 pub(super) const MAX_SPLITS: u32 = 4;
 
@@ -139,17 +154,7 @@ impl Simulation {
             }
         }
         self.state.inputs = inputs;
-        // Importers compute communication steps as differences of absolute times, a few ulps off
-        // a multiple of the solver step: within 1e-6 of a step that is the multiple, stepped with
-        // solver.step itself, so the trajectory does not depend on the importer's time arithmetic.
-        // Otherwise the interval is split into equal steps no longer than solver.step.
-        let ratio = dt / self.params.solver_step;
-        let (n, h) = if ratio.round() >= 1.0 && (ratio - ratio.round()).abs() <= 1e-6 {
-            (ratio.round() as u64, self.params.solver_step)
-        } else {
-            let n = ratio.ceil().max(1.0) as u64;
-            (n, dt / n as f64)
-        };
+        let (n, h) = internal_steps(dt, self.params.solver_step);
         self.coefficients(h);
         let t0 = self.state.time;
         for k in 1..=n {
