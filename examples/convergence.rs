@@ -22,11 +22,6 @@ use geardyn::model::{internal_steps, ContactModel, Inputs, Parameters, Simulatio
 /// The sampling interval: every run advances by it.
 const SAMPLE: f64 = 4e-5;
 
-/// The internal step that runs for a solver.step of h: the simulation's own split of SAMPLE.
-fn running_step(h: f64) -> f64 {
-    internal_steps(SAMPLE, h).1
-}
-
 /// Mean and standard deviation over the seeds.
 type Moments = (f64, f64);
 
@@ -61,11 +56,10 @@ fn main() {
     if steps.is_empty() {
         steps = vec![2e-5, 1e-5, 8e-6, 5e-6, 4e-6, 2e-6];
     }
-    for &h in &steps {
-        let run = running_step(h);
-        if run != h {
-            println!("solver.step {h:e} s does not divide the {SAMPLE:e} s sampling interval: it runs at {run:.4e} s");
-        }
+    // Each solver.step with the internal step it runs at: the simulation's own split of SAMPLE.
+    let steps: Vec<(f64, f64)> = steps.into_iter().map(|h| (h, internal_steps(SAMPLE, h).1)).collect();
+    for &(h, run) in steps.iter().filter(|(h, run)| run != h) {
+        println!("solver.step {h:e} s does not divide the {SAMPLE:e} s sampling interval: it runs at {run:.4e} s");
     }
     let order: u32 = env("ORDER").map(|s| s.parse().expect("ORDER: 2 or 3")).unwrap_or(3);
     let law = |p: &mut Parameters| match env("CONTACT").as_deref() {
@@ -89,7 +83,7 @@ fn main() {
     for (name, base, n) in cases.into_iter().filter(|c| only.as_deref().is_none_or(|o| c.0.contains(o))) {
         // Per step run, the moments of RMS and kurtosis, to compare h with 2h.
         let mut done: Vec<(f64, Moments, Moments)> = vec![];
-        for &h in &steps {
+        for &(h, run) in &steps {
             let sets: Vec<Parameters> = (0..n)
                 .map(|seed| {
                     let mut p = base.clone().with_seed(seed);
@@ -106,7 +100,6 @@ fn main() {
             let r = run_all(sets, threads);
             let (rm, rs) = mean_std(&r.iter().map(|x| x.0).collect::<Vec<_>>());
             let (km, ks) = mean_std(&r.iter().map(|x| x.1).collect::<Vec<_>>());
-            let run = running_step(h);
             let twice = done.iter().find(|d| (d.0 / (2.0 * run) - 1.0).abs() < 1e-9);
             let change = twice.map(|&(_, (pr, _), (pk, _))| {
                 let (dr, dk) = (rm / pr - 1.0, km / pk - 1.0);

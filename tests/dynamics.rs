@@ -235,28 +235,3 @@ fn the_fault_changes_the_response_once_per_gear_revolution() {
     }
     assert!(run_max(0.0).is_empty());
 }
-
-/// docs/model.md §7: an interval within rounding of a multiple of solver.step is stepped with
-/// solver.step itself, so an importer's time arithmetic (t1 - t0 a few ulps off) does not move the
-/// trajectory; any other interval is split into equal steps no longer than solver.step.
-#[test]
-fn intervals_split_into_solver_steps_whatever_the_importers_rounding() {
-    use geardyn::model::internal_steps;
-    assert_eq!(internal_steps(4e-5, 8e-6), (5, 8e-6));
-    let off = 0.3f64 + 4e-5 - 0.3; // 4e-5 as a difference of absolute times: not 4e-5 exactly
-    assert_ne!(off, 4e-5);
-    assert_eq!(internal_steps(off, 8e-6), (5, 8e-6));
-    // 1.6e-5 does not divide 4e-5: three equal steps of 4e-5/3.
-    assert_eq!(internal_steps(4e-5, 1.6e-5), (3, 4e-5 / 3.0));
-    assert_eq!(internal_steps(1e-6, 8e-6), (1, 1e-6));
-    // The trajectory: the off interval gives the exact one's state bit for bit, but for the time.
-    let p = Parameters::set_a().with_fault(3e-3);
-    let (mut a, mut b) = (Simulation::new(p.clone()).unwrap(), Simulation::new(p).unwrap());
-    for _ in 0..50 {
-        a.advance(4e-5, Inputs::default()).unwrap();
-        b.advance(off, Inputs::default()).unwrap();
-    }
-    assert_eq!(a.state().eta, b.state().eta);
-    assert_eq!(a.state().eta_dot, b.state().eta_dot);
-    assert_ne!(a.time(), b.time());
-}

@@ -4,7 +4,7 @@
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::model::system::*;
-use geardyn::model::{Inputs, Parameters, Simulation};
+use geardyn::model::{internal_steps, Inputs, Parameters, Simulation};
 use ode_solvers::dop_shared::OutputType;
 use ode_solvers::{Dop853, SVector, System as OdeSystem};
 use std::f64::consts::PI;
@@ -245,6 +245,30 @@ fn any_interval_is_split_into_internal_steps() {
     assert!(c.advance(0.0, Inputs::default()).is_err());
     assert!(c.advance(-1e-3, Inputs::default()).is_err());
     assert!(c.advance(f64::NAN, Inputs::default()).is_err());
+}
+
+/// An interval within rounding of a multiple of solver.step is stepped with
+/// solver.step itself, so an importer's time arithmetic (t1 - t0 a few ulps off) does not move the
+/// trajectory; any other interval is split into equal steps no longer than solver.step.
+#[test]
+fn intervals_split_into_solver_steps_whatever_the_importers_rounding() {
+    assert_eq!(internal_steps(4e-5, 8e-6), (5, 8e-6));
+    let off = 0.3f64 + 4e-5 - 0.3; // 4e-5 as a difference of absolute times: not 4e-5 exactly
+    assert_ne!(off, 4e-5);
+    assert_eq!(internal_steps(off, 8e-6), (5, 8e-6));
+    // 1.6e-5 does not divide 4e-5: three equal steps of 4e-5/3.
+    assert_eq!(internal_steps(4e-5, 1.6e-5), (3, 4e-5 / 3.0));
+    assert_eq!(internal_steps(1e-6, 8e-6), (1, 1e-6));
+    // The trajectory: the off interval gives the exact one's state bit for bit, but for the time.
+    let p = Parameters::set_a().with_fault(3e-3);
+    let (mut a, mut b) = (Simulation::new(p.clone()).unwrap(), Simulation::new(p).unwrap());
+    for _ in 0..50 {
+        a.advance(4e-5, Inputs::default()).unwrap();
+        b.advance(off, Inputs::default()).unwrap();
+    }
+    assert_eq!(a.state().eta, b.state().eta);
+    assert_eq!(a.state().eta_dot, b.state().eta_dot);
+    assert_ne!(a.time(), b.time());
 }
 
 #[test]

@@ -148,7 +148,7 @@ class Runner:
         h = stop / steps
         # The same FMI calls as fmpy's doStep / getReal / getInteger, in the same order, but through
         # arrays built once: fmpy's wrappers build new ctypes arrays and lists per call, about 3 us
-        # of each 25 kHz sample (a waveform run of set A 0.55 s -> 0.43 s).
+        # of each 25 kHz sample (a waveform run of set A 0.57 s -> 0.43 s).
         call = self.calls
         r_vr, r_val = (ctypes.c_uint * len(rv))(*rv), (ctypes.c_double * len(rv))()
         i_vr, i_val = (ctypes.c_uint * len(iv))(*iv), (ctypes.c_int * len(iv))()
