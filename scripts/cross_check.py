@@ -42,9 +42,11 @@ OUTPUTS = [
 OPT = {"StartTime": 0.0, "StopTime": 0.2, "StepSize": 1.25e-4, "RelTol": 1e-6}
 # Earlier releases whose references (tests/reference/<release>/) the current build still
 # reproduces byte for byte, given that release's settings as extra start values: 0.1.0's solver,
-# and up to 0.2.0 the paper's profile model (profile_model = paper, value 2 of ProfileModel).
-PAPER = {"profile_model": 2}
-LEGACY = {"0.1.0": {"solver.order": 2, "solver.step": 2.5e-6} | PAPER, "0.2.0": PAPER}
+# up to 0.2.0 the paper's profile model (profile_model = paper, value 2 of ProfileModel), and up
+# to 0.3.0 the synchronous average of the point value at every solver step (sensor.sample_rate 0).
+POINT_SA = {"sensor.sample_rate": 0.0}
+PAPER = {"profile_model": 2} | POINT_SA
+LEGACY = {"0.1.0": {"solver.order": 2, "solver.step": 2.5e-6} | PAPER, "0.2.0": PAPER, "0.3.0": POINT_SA}
 SETTLE = {"sa.settle_time": 0.02}
 
 

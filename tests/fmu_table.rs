@@ -67,14 +67,14 @@ fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
         assert!(names.contains(n), "{n} missing");
     }
     // Every row comes from one of the definition lists, once: the two inputs, the parameters
-    // (with the SA's two), the calculated parameters, the outputs (with the SA's).
+    // (with the SA's two and the sensor's rate), the calculated parameters, the outputs (with the SA's).
     use geardyn::fmi_layer::Causality as C;
     let count = |c: C| vars.iter().filter(|v| v.causality == c).count();
     assert_eq!(count(C::Input), 2);
-    assert_eq!(count(C::Parameter), variables::parameters().len() + 2);
+    assert_eq!(count(C::Parameter), variables::parameters().len() + 3);
     assert_eq!(count(C::CalculatedParameter), variables::calculated().len());
     assert_eq!(count(C::Output), variables::outputs().len());
-    assert_eq!(vars.len(), 2 + variables::parameters().len() + 2 + variables::calculated().len() + variables::outputs().len());
+    assert_eq!(vars.len(), 2 + variables::parameters().len() + 3 + variables::calculated().len() + variables::outputs().len());
 }
 
 #[test]

@@ -1,8 +1,12 @@
 """Vibration diagnostics on plain sampled signals (docs/model.md §9, docs/model.md appendix F).
 
-The same definitions as the FMU's online indicators (src/diagnostics): a Python synchronous
-average of the FMU's sampled output, taken at the solver step, matches the FMU's `sa.*` values.
+The same definitions as the FMU's online indicators (src/diagnostics). The FMU averages its
+sensor's samples (docs/model.md §9): read `sensor.time`, `sensor.angle` and `sensor.acceleration`
+at any output rate that is a multiple of `sensor.sample_rate`, and `sensor_average` gives the
+FMU's own average, whose `indicators` equal its `sa.*` values.
 
+- sensor_samples(time, angle, value): the sensor's samples from outputs read at any such rate;
+- sensor_average(time, angle, value, points, settle_time): the FMU's synchronous average;
 - synchronous_average(angle, values, points, start_angle): angle-domain average over the whole
   revolutions from the first one starting at or after start_angle;
 - rms, kurtosis, crest_factor, normalised_moment;
@@ -37,6 +41,41 @@ def synchronous_average(angle, values, points=1024, start_angle=None):
     if not revs:
         return None, 0
     return np.sum(revs, axis=0) / len(revs), len(revs)
+
+
+SENSOR_OUTPUTS = ["sensor.time", "sensor.angle", "sensor.acceleration"]
+
+
+def sensor_samples(time, angle, value, rate=25_000.0):
+    """The sensor's samples from the outputs `sensor.time`, `sensor.angle`, `sensor.acceleration`
+    read at a master's output points: each sample once, in order. The outputs hold the latest
+    sample, so reading faster than the sensor repeats it; reading slower loses samples, which is
+    refused (the average would no longer be the FMU's). `rate` is the FMU's sensor.sample_rate.
+    Returns (time, angle, value) arrays."""
+    time, angle, value = (np.asarray(x, dtype=float) for x in (time, angle, value))
+    keep = time > 0
+    keep[1:] &= time[1:] != time[:-1]
+    time, angle, value = time[keep], angle[keep], value[keep]
+    gaps = np.diff(np.rint(time * rate))
+    if len(gaps) and gaps.max() > 1:
+        raise ValueError(f"sensor samples are missing: {int(np.sum(gaps - 1))} of {int(np.sum(gaps)) + 1} were not read; "
+                         f"read the outputs at least as often as sensor.sample_rate ({rate:g} Hz)")
+    return time, angle, value
+
+
+def sensor_average(time, angle, value, points=1024, settle_time=0.3, rate=25_000.0):
+    """The FMU's online synchronous average of its sensor's samples (docs/model.md §9): from the
+    first whole revolution starting at the first sample at or after the settling time. Takes the
+    outputs as read (see sensor_samples). Returns (average, revolutions), or (None, 0)."""
+    t, a, v = sensor_samples(time, angle, value, rate)
+    if len(t) < 2:
+        return None, 0
+    i0 = settle_index(t, settle_time)
+    if t[i0] + 1e-12 * max(1.0, abs(t[i0])) < settle_time:
+        return None, 0
+    # The sample before the first one after settling is where the FMU's interpolation starts.
+    lo = max(i0 - 1, 0)
+    return synchronous_average(a[lo:], v[lo:], points, a[i0])
 
 
 def settle_index(time, settle_time):

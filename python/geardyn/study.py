@@ -319,9 +319,17 @@ def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None,
 
 
 def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None, extra=None, signal="vibration.acceleration_y"):
-    """The SA itself (for the figure, or of another signal), from the signal sampled at 25 kHz."""
+    """The SA itself (for the figure, or of another signal). Of vibration.acceleration_y it is the
+    FMU's own average of its sensor's samples (docs/model.md §9), whose indicators runs.csv holds;
+    another signal is sampled at 25 kHz and averaged the same way."""
     stop = duration(gear_set)
-    r = runner(fmu).run(start_values(gear_set, grade, diameter, seed, set_b, extra), stop, int(round(stop / 4e-5)), ["gear.angle", signal])
+    start = start_values(gear_set, grade, diameter, seed, set_b, extra)
+    steps = int(round(stop / 4e-5))
+    if signal == "vibration.acceleration_y":
+        r = runner(fmu).run(start, stop, steps, gd.SENSOR_OUTPUTS)
+        sa, _ = gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, SETTLE)
+        return sa
+    r = runner(fmu).run(start, stop, steps, ["gear.angle", signal])
     i0 = gd.settle_index(r["time"], SETTLE)
     sa, _ = gd.synchronous_average(r["gear.angle"], r[signal], 1024, r["gear.angle"][i0])
     return sa

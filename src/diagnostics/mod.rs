@@ -6,9 +6,11 @@ use std::f64::consts::PI;
 pub mod ensemble;
 pub mod indicators;
 pub mod online;
+pub mod sensor;
 
 pub use indicators::{indicators, Indicators};
 pub use online::OnlineSynchronousAverage;
+pub use sensor::{IntegratingSensor, Sample};
 
 /// Grid angle of point `p` of revolution `r` after revolution index `first` (N points).
 #[inline]

@@ -51,13 +51,21 @@ impl OnlineSynchronousAverage {
     pub fn push_flagged(&mut self, time: f64, angle: f64, value: f64, flag: bool) {
         let before = self.revolutions;
         self.push(time, angle, value);
+        self.count_flag(angle, flag, before);
+    }
+
+    /// Count one flagged or unflagged instant at `angle` towards `flag_fraction`, where the
+    /// flags are read at other instants than the samples (the sensor's clock against the
+    /// solver's steps). `revolutions_before` is `revolutions()` before this instant's samples
+    /// were pushed: the fraction is taken when a whole revolution completes.
+    pub fn count_flag(&mut self, angle: f64, flag: bool, revolutions_before: usize) {
         if let Some(first) = self.first {
             if angle >= 2.0 * PI * first as f64 {
                 self.counted += 1;
                 self.flagged += flag as u64;
             }
         }
-        if self.revolutions != before && self.counted > 0 {
+        if self.revolutions != revolutions_before && self.counted > 0 {
             self.fraction = self.flagged as f64 / self.counted as f64;
         }
     }

@@ -5,26 +5,52 @@ pub mod variables;
 
 use serde::{Deserialize, Serialize};
 
-use crate::diagnostics::{indicators, Indicators, OnlineSynchronousAverage};
-use crate::model::{Inputs, ParameterError, Parameters, Simulation, State};
+use crate::diagnostics::{indicators, Indicators, IntegratingSensor, OnlineSynchronousAverage, Sample};
+use crate::model::{Inputs, Observation, ParameterError, Parameters, Simulation, State};
 use fmi_layer::global::Global;
 use fmi_layer::{CoSimulation, ModelError, ModelInfo, Value, Values, VariableTable};
 use variables::{ParamKind, ReadKind};
 
 pub struct GearDynFmu {
     sim: Simulation,
-    /// Online synchronous average of vibration.acceleration_y over the gear revolution, sampled
-    /// at every internal step (docs/model.md §9), and its indicators at its last whole revolution.
+    /// The sensor's clock and anti-aliasing (docs/model.md §9); None at sensor.sample_rate = 0,
+    /// where the point value at every internal step is the sample (the definition up to 0.3.0).
+    sensor: Option<IntegratingSensor>,
+    /// The latest sample, published as sensor.time, sensor.angle and sensor.acceleration.
+    last: Sample,
+    /// Online synchronous average of the sensor's samples over the gear revolution, and its
+    /// indicators at its last whole revolution.
     sa: OnlineSynchronousAverage,
     indicators: Indicators,
 }
 
-/// The FMU's evolving state by value: the model's and the online average's.
+/// The FMU's evolving state by value: the model's, the sensor's and the online average's.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Snapshot {
     sim: State,
+    sensor: Option<IntegratingSensor>,
+    last: Sample,
     sa: OnlineSynchronousAverage,
     indicators: Indicators,
+}
+
+/// One internal step's observation into the sensor and the online average.
+fn observe(o: &Observation, sensor: &mut Option<IntegratingSensor>, last: &mut Sample, sa: &mut OnlineSynchronousAverage) {
+    match sensor {
+        Some(s) => {
+            let before = sa.revolutions();
+            s.push(o.time, o.gear_angle, o.velocity_y, |x| {
+                sa.push(x.time, x.angle, x.value);
+                *last = x;
+            });
+            // The contact fraction counts solver steps, whatever the sensor's clock.
+            sa.count_flag(o.gear_angle, o.drive_contact, before);
+        }
+        None => {
+            sa.push_flagged(o.time, o.gear_angle, o.acceleration_y, o.drive_contact);
+            *last = Sample { index: last.index + 1, time: o.time, angle: o.gear_angle, value: o.acceleration_y };
+        }
+    }
 }
 
 struct Indices {
@@ -34,6 +60,7 @@ struct Indices {
     brake_torque: usize,
     sa_settle: usize,
     sa_points: usize,
+    sensor_rate: usize,
 }
 
 static TABLE: Global<VariableTable> = Global::new();
@@ -49,6 +76,7 @@ fn indices() -> &'static Indices {
             brake_torque: t.index("brake.torque"),
             sa_settle: t.index(variables::SA_SETTLE_TIME.0),
             sa_points: t.index(variables::SA_POINTS.0),
+            sensor_rate: t.index(variables::SENSOR_RATE.0),
         }
     })
 }
@@ -125,6 +153,7 @@ impl GearDynFmu {
                 ReadKind::Sa(f) => Value::Real(f(&self.indicators)),
                 ReadKind::SaRevolutions => Value::Integer(self.sa.revolutions() as i32),
                 ReadKind::SaContactFraction => Value::Real(self.sa.flag_fraction()),
+                ReadKind::Sensor(f) => Value::Real(f(&self.last)),
             };
             values.set(*i, v);
         }
@@ -162,7 +191,11 @@ impl CoSimulation for GearDynFmu {
         let sim = Simulation::with_inputs(params, inputs_from(values)).map_err(model_error)?;
         let ix = indices();
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
-        Ok(GearDynFmu { sim, sa, indicators: Indicators::default() })
+        let rate = values.real(ix.sensor_rate);
+        let o = sim.observation();
+        let sensor = (rate > 0.0).then(|| IntegratingSensor::new(rate, o.time, o.gear_angle, o.velocity_y));
+        let last = Sample { index: 0, time: o.time, angle: o.gear_angle, value: 0.0 };
+        Ok(GearDynFmu { sim, sensor, last, sa, indicators: Indicators::default() })
     }
 
     fn publish(&self, values: &mut Values) {
@@ -176,9 +209,9 @@ impl CoSimulation for GearDynFmu {
 
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), ModelError> {
         let before = self.sa.revolutions();
-        let sa = &mut self.sa;
+        let (sensor, last, sa) = (&mut self.sensor, &mut self.last, &mut self.sa);
         self.sim
-            .advance_observed(h, inputs_from(values), |t, angle, acc, contact| sa.push_flagged(t, angle, acc, contact))
+            .advance_observed(h, inputs_from(values), |o| observe(o, sensor, last, sa))
             .map_err(|e| ModelError::StepFailed(e.to_string()))?;
         // Indicators change only with a new whole revolution: computed once per revolution.
         if self.sa.revolutions() != before {
@@ -190,7 +223,7 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn snapshot(&self) -> Snapshot {
-        Snapshot { sim: *self.sim.state(), sa: self.sa.clone(), indicators: self.indicators }
+        Snapshot { sim: *self.sim.state(), sensor: self.sensor.clone(), last: self.last, sa: self.sa.clone(), indicators: self.indicators }
     }
 
     unsafe fn unload() {
@@ -206,6 +239,15 @@ impl CoSimulation for GearDynFmu {
         // A state from bytes may be corrupt or crafted: check it all before changing anything.
         self.sim.check_state(&s.sim).map_err(ModelError::BadState)?;
         s.sa.check(self.sa.points()).map_err(ModelError::BadState)?;
+        match (&s.sensor, &self.sensor) {
+            (Some(a), Some(b)) => a.check(b.rate()).map_err(ModelError::BadState)?,
+            (None, None) => {}
+            _ => return Err(ModelError::BadState("sensor in the state is not this instance's (sensor.sample_rate differs)".into())),
+        }
+        let l = &s.last;
+        if !(l.time.is_finite() && l.angle.is_finite() && l.value.is_finite()) {
+            return Err(ModelError::BadState("sensor sample in the state is not finite".into()));
+        }
         let i = &s.indicators;
         for (name, x) in [("sa.rms", i.rms), ("sa.kurtosis", i.kurtosis), ("sa.crest_factor", i.crest_factor), ("sa.fm4", i.fm4)] {
             if !x.is_finite() {
@@ -213,6 +255,8 @@ impl CoSimulation for GearDynFmu {
             }
         }
         self.sim.set_state(s.sim);
+        self.sensor = s.sensor.clone();
+        self.last = s.last;
         self.sa = s.sa.clone();
         self.indicators = s.indicators;
         Ok(())

@@ -2,7 +2,7 @@
 //! modelDescription.xml, the start values and the get/set mapping. Start values are taken from
 //! `Parameters::set_a()` and `Inputs::default()`, so the FMU's defaults are the library's.
 
-use crate::diagnostics::Indicators;
+use crate::diagnostics::{Indicators, Sample};
 use crate::model::parameters::{
     enum_from_value, enum_value, ParameterError, CONTACT_MODELS, CONTACT_MODEL_ITEMS, DEVIATION_LEVELS, DEVIATION_LEVEL_ITEMS,
     PROFILE_MODELS, PROFILE_MODEL_ITEMS,
@@ -54,11 +54,15 @@ pub enum ReadKind {
     SaRevolutions,
     /// Fraction of the averaging window with the drive flank in contact (docs/model.md §9).
     SaContactFraction,
+    /// A field of the sensor's latest sample (docs/model.md §9).
+    Sensor(fn(&Sample) -> f64),
 }
 
 /// Parameters of the online synchronous average (docs/model.md §9): FMU-side, not physics.
 pub const SA_SETTLE_TIME: (&str, u32, f64) = ("sa.settle_time", 90, 0.3);
 pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
+/// The sensor's sample rate (docs/model.md §9): the paper's 25 kHz.
+pub const SENSOR_RATE: (&str, u32, f64) = ("sensor.sample_rate", 92, 25_000.0);
 
 macro_rules! real {
     ($name:expr, $vr:expr, $unit:expr, $disp:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr) => {
@@ -475,6 +479,30 @@ pub fn outputs() -> Vec<Reading> {
             display: None,
             description: "fraction of the averaging window with the drive flank in contact (1: never separates)",
         },
+        Reading {
+            name: "sensor.time",
+            vr: 240,
+            kind: ReadKind::Sensor(|s| s.time),
+            unit: Some("s"),
+            display: None,
+            description: "end of the latest sensor sample's period (0 before the first)",
+        },
+        Reading {
+            name: "sensor.angle",
+            vr: 241,
+            kind: ReadKind::Sensor(|s| s.angle),
+            unit: Some("rad"),
+            display: Some("deg"),
+            description: "gear angle of the latest sensor sample: the middle of its period",
+        },
+        Reading {
+            name: "sensor.acceleration",
+            vr: 242,
+            kind: ReadKind::Sensor(|s| s.value),
+            unit: ACC,
+            display: None,
+            description: "latest sensor sample: vibration.acceleration_y averaged over its sample period (what the SA averages)",
+        },
     ]
 }
 
@@ -600,11 +628,26 @@ pub fn rows() -> Vec<Variable> {
         max: Some(65536.0),
         description: "points per gear revolution of the online synchronous average",
     });
+    v.push(Variable {
+        name: SENSOR_RATE.0,
+        vr: SENSOR_RATE.1,
+        ty: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: Start::Real(SENSOR_RATE.2),
+        unit: Some("Hz"),
+        display_unit: None,
+        min: Some(0.0),
+        max: Some(1e7),
+        description: "sensor sample rate; each sample is the mean acceleration over its period (0: the point value at every solver step, as up to 0.3.0)",
+    });
     for (r, causality) in
         calculated().into_iter().map(|r| (r, Causality::CalculatedParameter)).chain(outputs().into_iter().map(|r| (r, Causality::Output)))
     {
         let ty = match r.kind {
-            ReadKind::Real(_) | ReadKind::Calculated(_) | ReadKind::Sa(_) | ReadKind::SaContactFraction => VarType::Real,
+            ReadKind::Real(_) | ReadKind::Calculated(_) | ReadKind::Sa(_) | ReadKind::SaContactFraction | ReadKind::Sensor(_) => {
+                VarType::Real
+            }
             ReadKind::Integer(_) | ReadKind::CalculatedInteger(_) | ReadKind::SaRevolutions => VarType::Integer,
             ReadKind::Boolean(_) => VarType::Boolean,
         };

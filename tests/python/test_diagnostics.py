@@ -65,13 +65,60 @@ def test_auc():
     assert gd.auc([4, 5], [1, 2]) == 0.0
 
 
-def test_online_indicators_equal_a_python_sa_of_the_sampled_output(fmu_path):
-    # Communication step = solver step: the Python samples are the FMU's internal samples.
-    h, settle, revs = 8e-6, 0.05, 3
+SA_NAMES = ["sa.revolutions", "sa.rms", "sa.kurtosis", "sa.crest_factor", "sa.fm0", "sa.fm4", "sa.m6a", "sa.m8a", "sa.energy_ratio"]
+
+
+def _sa_run(fmu_path, h, extra=()):
+    settle, revs = 0.05, 3
     stop = settle + (revs + 1.2) * 2 * np.pi / (2 * np.pi * 40 * 17 / 49)
-    names = ["sa.revolutions", "sa.rms", "sa.kurtosis", "sa.crest_factor", "sa.fm0", "sa.fm4", "sa.m6a", "sa.m8a", "sa.energy_ratio"]
-    r = simulate_fmu(fmu_path, stop_time=stop, output_interval=h, start_values={"fault.diameter": 2.5e-3, "sa.settle_time": settle},
-                     output=["gear.angle", "vibration.acceleration_y"] + names)
+    start = {"fault.diameter": 2.5e-3, "sa.settle_time": settle} | dict(extra)
+    return simulate_fmu(fmu_path, stop_time=stop, output_interval=h, start_values=start,
+                        output=["gear.angle", "vibration.acceleration_y"] + gd.SENSOR_OUTPUTS + SA_NAMES), settle, revs
+
+
+@pytest.mark.parametrize("h", [4e-5, 8e-6, 2e-5], ids=["25kHz", "every-solver-step", "50kHz"])
+def test_online_indicators_equal_the_python_average_of_the_sensor_samples_at_any_output_rate(fmu_path, h):
+    # One definition (docs/model.md §9): the FMU averages its sensor's samples, and the outputs
+    # carry each sample, so the Python average of the samples read at 25 kHz, at every solver
+    # step or at 50 kHz is the FMU's own.
+    r, settle, revs = _sa_run(fmu_path, h)
+    sa, n = gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, settle)
+    assert n == r["sa.revolutions"][-1] >= revs
+    py = gd.indicators(sa, 49)
+    for k, v in py.items():
+        assert r[f"sa.{k}"][-1] == pytest.approx(v, rel=1e-9), k
+
+
+def test_the_average_does_not_depend_on_the_output_rate(fmu_path):
+    a, _, _ = _sa_run(fmu_path, 4e-5)
+    b, _, _ = _sa_run(fmu_path, 8e-6)
+    for k in SA_NAMES:
+        assert a[k][-1] == b[k][-1], k
+
+
+def test_reading_slower_than_the_sensor_is_refused(fmu_path):
+    r, settle, _ = _sa_run(fmu_path, 1e-4)
+    with pytest.raises(ValueError, match="sensor samples are missing"):
+        gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, settle)
+
+
+def test_sensor_samples_are_the_mean_acceleration_over_their_period(fmu_path):
+    # The integrating sensor's sample is the mean of vibration.acceleration_y over its period:
+    # against a trapezoidal mean of the point values read at every solver step (8 us, five per
+    # 40 us period), within the trapezoid's error.
+    r, _, _ = _sa_run(fmu_path, 8e-6)
+    t, a, v = gd.sensor_samples(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"])
+    acc = r["vibration.acceleration_y"]
+    idx = np.searchsorted(r["time"], t - 1e-12)
+    mean = np.array([np.trapezoid(acc[i - 5:i + 1], r["time"][i - 5:i + 1]) / 4e-5 for i in idx[10:]])
+    err = np.sqrt(np.mean((mean - v[10:]) ** 2)) / np.sqrt(np.mean(v[10:] ** 2))
+    assert err < 0.05, err
+
+
+def test_point_samples_at_every_solver_step_are_the_average_up_to_0_3_0(fmu_path):
+    # sensor.sample_rate = 0: the point value at every internal step is the sample (0.3.0's
+    # definition, which its references keep).
+    r, settle, revs = _sa_run(fmu_path, 8e-6, {"sensor.sample_rate": 0.0})
     i0 = gd.settle_index(r["time"], settle)
     sa, n = gd.synchronous_average(r["gear.angle"][1:], r["vibration.acceleration_y"][1:], 1024, r["gear.angle"][i0])
     assert n == r["sa.revolutions"][-1] >= revs

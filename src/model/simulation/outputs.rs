@@ -30,11 +30,19 @@ impl Simulation {
         (0..pos.n).any(|i| sol.eval.pieces[i] == Piece::Drive && pos.pairs[i].drive_compression(&sol.y) > 0.0)
     }
 
-    /// Gear angle and vibration.acceleration_y, computed exactly as `outputs` computes them.
-    pub fn sensor(&self) -> (f64, f64) {
+    /// What the vibration sensor and the online average read after a step (docs/model.md §9):
+    /// the gear angle and vibration.acceleration_y computed exactly as `outputs` computes them,
+    /// the sensor point's velocity, and whether the drive flank is in contact.
+    pub fn observation(&self) -> Observation {
         let acc = self.modal_acceleration();
-        let angle = self.state.motor_angle * self.ratio + self.dof(GEAR_ROT, &self.state.eta);
-        (angle, self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc))
+        let st = &self.state;
+        Observation {
+            time: st.time,
+            gear_angle: st.motor_angle * self.ratio + self.dof(GEAR_ROT, &st.eta),
+            acceleration_y: self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc),
+            velocity_y: self.dof(PINION_Y, &st.eta_dot) + self.dof(GEAR_Y, &st.eta_dot),
+            drive_contact: self.drive_contact(),
+        }
     }
 
     pub fn outputs(&self) -> Outputs {

@@ -119,13 +119,12 @@ impl Simulation {
     /// speed acts at the start of the interval as a step of the prescribed motor: the bodies keep
     /// their absolute velocities, so the deviation velocities jump (the exact impulse response).
     pub fn advance(&mut self, dt: f64, inputs: Inputs) -> Result<(), SimError> {
-        self.advance_inner::<false>(dt, inputs, |_, _, _, _| {})
+        self.advance_inner::<false>(dt, inputs, |_| {})
     }
 
-    /// `advance`, calling `observe(time, gear angle, vibration.acceleration_y, drive contact)`
-    /// after every internal step: the sampling an online synchronous average and its contact
-    /// fraction need (docs/model.md §9).
-    pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, observe: impl FnMut(f64, f64, f64, bool)) -> Result<(), SimError> {
+    /// `advance`, calling `observe` with the `Observation` after every internal step: what the
+    /// sensor, the online synchronous average and its contact fraction read (docs/model.md §9).
+    pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, observe: impl FnMut(&Observation)) -> Result<(), SimError> {
         self.advance_inner::<true>(dt, inputs, observe)
     }
 
@@ -134,7 +133,7 @@ impl Simulation {
         &mut self,
         dt: f64,
         inputs: Inputs,
-        mut observe: impl FnMut(f64, f64, f64, bool),
+        mut observe: impl FnMut(&Observation),
     ) -> Result<(), SimError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::BadArgument { name: "communication step", value: dt, allowed: "> 0" });
@@ -162,8 +161,7 @@ impl Simulation {
             self.step(h);
             self.state.time = if k == n { t0 + dt } else { t0 + dt * (k as f64 / n as f64) };
             if OBSERVE {
-                let (angle, acc_y) = self.sensor();
-                observe(self.state.time, angle, acc_y, self.drive_contact());
+                observe(&self.observation());
             }
         }
         self.state.time = t0 + dt;
