@@ -207,14 +207,17 @@ class Runner:
         except FMICallException as e:
             raise self._refused("GearDyn refused the run's values", e) from None
 
-    def run(self, start_values, stop, steps, outputs):
-        """One run from t = 0 to stop in `steps` equal communication steps; each output sampled
-        after every step, as {name: array}."""
+    def run(self, start_values, stop, steps, outputs, inputs=None, step=None):
+        """One run from t = 0 to stop in `steps` equal communication steps (of length `step`, if
+        given, else stop / steps); each output sampled after every step, as {name: array}.
+        `inputs` maps an input's name to a function of time: its value at the start of each
+        communication step, held over the step."""
         self.start(start_values, stop)
+        setters = [(self.vars[n].valueReference, f) for n, f in (inputs or {}).items()]
         reals = [n for n in outputs if self.vars[n].type == "Real"]
         ints = [n for n in outputs if n not in reals]
         rv, iv = [self.vars[n].valueReference for n in reals], [self.vars[n].valueReference for n in ints]
-        h = stop / steps
+        h = stop / steps if step is None else step
         # The same FMI calls as fmpy's doStep / getReal / getInteger, in the same order, but through
         # arrays built once: fmpy's wrappers build new ctypes arrays and lists per call, about 3 us
         # of each 25 kHz sample (a waveform run of set A 0.57 s -> 0.43 s).
@@ -226,6 +229,8 @@ class Runner:
         from fmpy.fmi1 import FMICallException
 
         for k in range(steps):
+            for vr, f in setters:
+                self.slave.setReal([vr], [float(f(k * h))])
             try:
                 call.do_step(k * h, h)
             except FMICallException as e:

@@ -14,8 +14,11 @@ from conftest import ROOT
 from geardyn import ensemble
 
 
-def direct(fmu, values, stop, names, steps=20):
-    """The values at the end of a run through fmpy's FMU2Slave, stepped 0 .. stop in `steps` equal steps."""
+def direct(fmu, values, step, steps, names, inputs=None):
+    """Through fmpy's FMU2Slave: the run of `steps` communication steps of `step` s, with inputs
+    {name: (times, values)} interpolated by numpy at each step's start. Returns every output
+    after every step, as {name: list}."""
+    import numpy as np
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
@@ -23,7 +26,7 @@ def direct(fmu, values, stop, names, steps=20):
     v = {x.name: x for x in md.modelVariables}
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier="GearDyn", instanceName="direct")
     s.instantiate()
-    s.setupExperiment(startTime=0.0, stopTime=stop)
+    s.setupExperiment(startTime=0.0, stopTime=steps * step)
     for name, value in values.items():
         t = v[name].type
         if t == "Real":
@@ -34,10 +37,13 @@ def direct(fmu, values, stop, names, steps=20):
             s.setInteger([v[name].valueReference], [int(value)])
     s.enterInitializationMode()
     s.exitInitializationMode()
-    h = stop / steps
+    out = {n: [] for n in names}
     for k in range(steps):
-        s.doStep(k * h, h)
-    out = {n: (s.getReal if v[n].type == "Real" else s.getInteger)([v[n].valueReference])[0] for n in names}
+        for name, (tt, vv) in (inputs or {}).items():
+            s.setReal([v[name].valueReference], [float(np.interp(k * step, tt, vv))])
+        s.doStep(k * step, step)
+        for n in names:
+            out[n].append((s.getReal if v[n].type == "Real" else s.getInteger)([v[n].valueReference])[0])
     s.terminate()
     s.freeInstance()
     return out
@@ -63,12 +69,13 @@ def test_a_design_on_own_gears_gives_every_member_labelled_and_equal_to_a_direct
     body = ensemble.steel_disc({"module": 2e-3, "face_width": 15e-3, "pinion.teeth": 23, "gear.teeth": 41, "pinion.bore_radius": 10e-3, "gear.bore_radius": 10e-3})
     assert design.members[0]["values"]["gear.mass"] == body["gear.mass"] and abs(body["gear.mass"] - 7850 * 3.14159265 * (0.041**2 - 0.01**2) * 0.015) < 1e-3
     # Each member equals a direct run through fmpy's own FMU2Slave with the same values and the
-    # same 20 communication steps, bit for bit (a grid other by an ulp would move the last bits).
+    # same communication steps, bit for bit (a grid other by an ulp would move the last bits).
     for member in design.members[::5]:
-        r = direct(fmu_path, member["values"], member["stop"], ["sa.kurtosis", "sa.rms", "sa.fm4", "sa.revolutions"])
+        assert member["steps"] * member["step"] >= member["stop"] and member["step"] / 8e-6 == round(member["step"] / 8e-6)
+        r = direct(fmu_path, member["values"], member["step"], member["steps"], ["sa.kurtosis", "sa.rms", "sa.fm4", "sa.revolutions"])
         row = m[m["member"] == member["member"]].iloc[0]
-        assert (r["sa.kurtosis"], r["sa.rms"], r["sa.fm4"]) == (row["sa.kurtosis"], row["sa.rms"], row["sa.fm4"])
-        assert r["sa.revolutions"] == 23  # one hunting cycle of the gears simulated: z_p revolutions
+        assert (r["sa.kurtosis"][-1], r["sa.rms"][-1], r["sa.fm4"][-1]) == (row["sa.kurtosis"], row["sa.rms"], row["sa.fm4"])
+        assert r["sa.revolutions"][-1] == 23  # one hunting cycle of the gears simulated: z_p revolutions
     # Reopened, the same frame; and a subset by factor.
     assert ensemble.open(tmp_path / "ds").members.equals(m)
     sub = ens.subset(**{"gear.grade": 6, "brake.torque": 40.0})
@@ -111,8 +118,16 @@ def test_a_killed_run_resumes_without_losing_or_doubling_a_member(fmu_path, tmp_
     ('seeds = 2\n[factors]\n"sa.settle_time" = [0.1, 0.5]\n', "sa.settle_time: give it as record.settle_time"),
     ('bodies = "steel-disc"\n[fixed]\n"module" = 1e-3\n', "pinion.bore_radius = 0.01: a steel-disc body needs it below the pitch radius"),
     ('bodies = "steel-disc"\n[fixed]\n"module" = 3e-3\n"pinion.mass" = 5.0\n', "derives pinion.mass: give them or derive them, not both"),
-    ('[factors]\n"motor.speed" = [0.0]\n', "motor.speed = 0.0: at least 1 rad/s"),
+    ('[factors]\n"motor.speed" = [0.0]\n', "motor.speed = 0.0: a constant of at least 1 rad/s"),
     ('seeds = [true]\n', "seeds = [True]: allowed a count"),
+    ('[factors]\n"fault.diameter" = [{time = [0.0, 1.0], value = [0.0, 1e-3]}]\n', "fault.diameter = {'time'"),
+    ('[factors]\n"brake.torque" = [{time = [0.0, 1.0], value = [10.0, 1e9]}]\n', "value 1000000000.0 is out of range"),
+    ('[factors]\n"brake.torque" = [{time = [1.0, 0.5], value = [10.0, 20.0]}]\n', "times must start at or after 0 and increase"),
+    ('[factors]\n"motor.speed" = [{name = "run-up", time = [0.0, 1.0], value = [200.0, 250.0]}]\n', "motor.speed = run-up: a constant"),
+    ('[record]\nsignals = {variables = ["nope"], rate = 1000.0}\n', "record.signals.variables: nope: no such variable"),
+    ('[record]\nsignals = {variables = ["mesh.in_contact"]}\n', "mesh.in_contact is Boolean: only Real signals"),
+    ('[record]\nsa = "yes"\n', "record.sa = 'yes': allowed true, false or a list of seeds"),
+    ('set = ["A", "C"]\n', "set = ['A', 'C']: allowed"),
 ])
 def test_a_bad_design_is_refused_at_once_with_no_output(fmu_path, tmp_path, text, problem):
     t0 = time.perf_counter()
@@ -193,3 +208,67 @@ def test_two_runners_in_one_process_each_report_their_own_refusal(fmu_path, tmp_
         with pytest.raises(ValueError, match=f"pinion.teeth = {teeth} is out of range"):
             runner.start({"pinion.teeth": teeth}, 0.01)
     assert not a.errors and not b.errors
+
+
+def test_recorded_waveforms_and_signals_come_back_and_agree_with_the_online_indicators(fmu_path, tmp_path):
+    # One SA definition (docs/model.md §9): the waveform a member records is the FMU's own
+    # average, so its indicators equal the online ones within 1e-9; the member's indicators do
+    # not depend on what it records (its steps are whole solver steps); its signal window equals
+    # a direct run's outputs at those times.
+    import numpy as np
+
+    import geardyn.diagnostics as gd
+
+    text = ('seeds = 2\nset = ["A", "B"]\n[factors]\n"fault.diameter" = [0.0, 3e-3]\n'
+            '[record]\nsettle_time = 0.1\nrevolutions = 3\nsa = [1]\n'
+            'signals = {variables = ["vibration.acceleration_y", "mesh.force"], rate = 5000.0, start = 0.2, stop = 0.25}\n')
+    design = ensemble.Design(text, fmu_path)
+    ensemble.run(design, tmp_path / "ds", fmu_path, log=lambda _: None)
+    ens = ensemble.open(tmp_path / "ds")
+    m = ens.members
+    assert len(m) == 8 and list(m["set"]) == ["A"] * 4 + ["B"] * 4
+    for member in design.members:
+        row = m[m["member"] == member["member"]].iloc[0]
+        if member["labels"]["seed"] == 1:
+            sa = ens.sa(member["member"])
+            assert len(sa) == 1024
+            z = member["values"].get("gear.teeth", 49)
+            for k, v in gd.indicators(sa, z).items():
+                assert row[f"sa.{k}"] == pytest.approx(v, rel=1e-9), k
+        else:
+            with pytest.raises(KeyError, match="no SA waveform recorded"):
+                ens.sa(member["member"])
+        w = ens.signals(member["member"])
+        assert list(w.columns) == ["time", "vibration.acceleration_y", "mesh.force"]
+        assert np.allclose(np.diff(w["time"]), 2e-4) and w["time"].iloc[0] >= 0.2 - 1e-12 and w["time"].iloc[-1] <= 0.25 + 1e-12
+    # The recording member against the same values run for its indicators alone (20-odd steps).
+    alone = ensemble.Design(text.replace("sa = [1]\n", "").split("signals")[0], fmu_path)
+    ensemble.run(alone, tmp_path / "alone", fmu_path, log=lambda _: None)
+    a = ensemble.open(tmp_path / "alone").members
+    for name in ["sa.rms", "sa.kurtosis", "sa.fm4", "sa.contact_fraction"]:
+        assert np.allclose(a[name], m[name], rtol=1e-9, atol=0), name
+    # The signal window against a direct fmpy run on the member's grid.
+    member = design.members[5]
+    r = direct(fmu_path, member["values"], member["step"], member["steps"], ["mesh.force"])
+    t = (np.arange(member["steps"]) + 1) * member["step"]
+    w = ens.signals(5)
+    assert np.array_equal(np.interp(w["time"], t, r["mesh.force"]), w["mesh.force"])
+
+
+def test_an_input_as_a_time_series_is_applied_and_labelled_by_name(fmu_path, tmp_path):
+    import numpy as np
+
+    ramp = {"time": [0.0, 0.15, 0.3], "value": [10.0, 10.0, 40.0]}
+    text = ('seeds = 1\n[factors]\n"brake.torque" = [10.0, {name = "ramp", time = [0.0, 0.15, 0.3], value = [10.0, 10.0, 40.0]}]\n'
+            '[record]\nsettle_time = 0.1\nrevolutions = 2\ninput_step = 1e-3\n')
+    design = ensemble.Design(text, fmu_path)
+    ensemble.run(design, tmp_path / "ds", fmu_path, log=lambda _: None)
+    m = ensemble.open(tmp_path / "ds").members
+    assert list(m["brake.torque"]) == ["10.0", "ramp"]
+    member = design.members[1]
+    assert member["step"] <= 1e-3
+    r = direct(fmu_path, {k: v for k, v in member["values"].items() if k != "brake.torque"}, member["step"], member["steps"],
+               ["sa.rms"], inputs={"brake.torque": (ramp["time"], ramp["value"])})
+    assert r["sa.rms"][-1] == m["sa.rms"][1]
+    assert m["sa.rms"][1] != m["sa.rms"][0]  # the load rose within the averaging window
+    assert np.isfinite(m["sa.rms"]).all()
