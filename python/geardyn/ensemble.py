@@ -244,14 +244,15 @@ class Design:
                         continue
                     stop = self._duration(full)
                     # The key names what the member computes: its values, its run length and grid.
-                    step, steps = self.grid(full, stop)
+                    record_sa = self.sa is True or (isinstance(self.sa, list) and seed in self.sa)
+                    step, steps = self.grid(full, stop, record_sa)
                     key = hashlib.sha256(json.dumps([values, stop, step], sort_keys=True).encode()).hexdigest()[:16]
                     labels = ({"set": gear_set} if set_factor else {}) | {n: _label(row[n], n in textual) for n in row} | {"seed": seed}
                     if key in keys:
                         problems.append(f"members {keys[key]} and {labels} are the same run: give each level once")
                     keys[key] = labels
                     self.members.append({"member": len(self.members), "key": key, "labels": labels, "values": values, "stop": stop,
-                                         "step": step, "steps": steps, "record_sa": self.sa is True or (isinstance(self.sa, list) and seed in self.sa),
+                                         "step": step, "steps": steps, "record_sa": record_sa,
                                          "record": self.record,
                                          # The SA as the FMU defines it: points, settling time, sensor rate.
                                          "sa_args": (int(full["sa.points_per_revolution"]), float(self.settle),
@@ -311,14 +312,14 @@ class Design:
             self.signals = {"variables": names, "rate": float(rate), "start": float(start), "stop": None if stop is None else float(stop)}
         self.record = {"signals": self.signals}
 
-    def grid(self, values, stop):
+    def grid(self, values, stop, record_sa=False):
         """A member's communication step and step count. Steps are whole multiples of the solver's
         step, so every member's trajectory is the same bits whatever it records: 20 steps for the
         indicators alone; the sensor's period where the SA is recorded (its samples are read once
         each); the signals' period; at most record.input_step with a time-series input."""
         solver = values["solver.step"]
         periods = []
-        if self.sa is not False:
+        if record_sa:
             periods.append(1.0 / values["sensor.sample_rate"] if values["sensor.sample_rate"] > 0 else solver)
         if self.signals:
             periods.append(1.0 / self.signals["rate"])
@@ -365,14 +366,13 @@ def run_member(fmu, member):
     record_sa, signals = member["record_sa"], member["record"]["signals"]
     constant = {n: v for n, v in values.items() if not isinstance(v, dict)}
     inputs = {n: _series(v) for n, v in values.items() if isinstance(v, dict)}
-    outputs = list(RECORDED)
-    if record_sa:
-        outputs += gd.SENSOR_OUTPUTS
+    # What is needed after every step, and what only at the end.
+    outputs = list(gd.SENSOR_OUTPUTS) if record_sa else []
     if signals:
         outputs += [n for n in signals["variables"] if n not in outputs]
     step, steps = member["step"], member["steps"]
     try:
-        r = ps.runner(fmu).run(constant, steps * step, steps, outputs, inputs=inputs, step=step)
+        r = ps.runner(fmu).run(constant, steps * step, steps, outputs, inputs=inputs, step=step, final=RECORDED)
     except ValueError as e:
         raise ValueError(f"member {member['member']} ({', '.join(f'{k} = {v}' for k, v in member['labels'].items())}): {e}") from None
     row = {"member": member["member"], "key": member["key"]} | member["labels"]

@@ -207,11 +207,12 @@ class Runner:
         except FMICallException as e:
             raise self._refused("GearDyn refused the run's values", e) from None
 
-    def run(self, start_values, stop, steps, outputs, inputs=None, step=None):
+    def run(self, start_values, stop, steps, outputs, inputs=None, step=None, final=()):
         """One run from t = 0 to stop in `steps` equal communication steps (of length `step`, if
-        given, else stop / steps); each output sampled after every step, as {name: array}.
-        `inputs` maps an input's name to a function of time: its value at the start of each
-        communication step, held over the step."""
+        given, else stop / steps); each output sampled after every step, as {name: array}, and
+        each of `final` after the last step only (an array of one). `inputs` maps an input's
+        name to a function of time: its value at the start of each communication step, held
+        over the step."""
         self.start(start_values, stop)
         setters = [(self.vars[n].valueReference, f) for n, f in (inputs or {}).items()]
         reals = [n for n in outputs if self.vars[n].type == "Real"]
@@ -241,8 +242,14 @@ class Runner:
             if iv:
                 call.get_integer(i_vr, i_val)
                 i_rec[k] = i_view
+        last = {}
+        for n in final:
+            v = self.vars[n]
+            get = self.slave.getReal if v.type == "Real" else self.slave.getInteger
+            last[n] = np.array([get([v.valueReference])[0]], dtype=float)
         self.slave.terminate()
         rec = {n: r_rec[:, j].copy() for j, n in enumerate(reals)}
+        rec.update(last)
         rec.update({n: i_rec[:, j].copy() for j, n in enumerate(ints)})
         rec["time"] = h * np.arange(1, steps + 1)
         return rec
@@ -426,21 +433,21 @@ def _task(fmu, kind, *args):
     return run_case(fmu, *args) if kind == "indicators" else sa_waveform(fmu, *args)
 
 
-def detectable(rows, gear_set, grade, indicator, law=None, model=None):
+def detectable(rows, gear_set, grade, indicator, law=None, model=None, cases=FAULTS):
     """Smallest fault whose values all lie outside the range of the healthy values."""
     def values(case):
         return [r[indicator] for r in rows if r["set"] == gear_set and r["grade"] == grade and r["case"] == case
                 and (law is None or r.get("law") == law) and (model is None or r.get("profile_model") == model)]
 
     healthy = values("H")
-    for case, _ in FAULTS[1:]:
+    for case, _ in cases[1:]:
         v = values(case)
         if v and (min(v) > max(healthy) or max(v) < min(healthy)):
             return case
     return "none"
 
 
-def pod(rows, gear_set, grade, indicator="kurtosis", far=0.05, law=None, model=None):
+def pod(rows, gear_set, grade, indicator="kurtosis", far=0.05, law=None, model=None, cases=FAULTS):
     """Probability of detection per fault at a false-alarm rate fixed on the healthy runs:
     {case: (detected, runs)}. The threshold is the (1 - far) quantile of the healthy values."""
     def values(case):
@@ -448,10 +455,10 @@ def pod(rows, gear_set, grade, indicator="kurtosis", far=0.05, law=None, model=N
                          and (law is None or r.get("law") == law) and (model is None or r.get("profile_model") == model)])
 
     thr = float(np.quantile(values("H"), 1 - far))
-    return {c: (int(np.sum(values(c) > thr)), len(values(c))) for c, _ in FAULTS[1:]}
+    return {c: (int(np.sum(values(c) > thr)), len(values(c))) for c, _ in cases[1:]}
 
 
-def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), indicator="kurtosis"):
+def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), indicator="kurtosis", cases=FAULTS):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -473,12 +480,14 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
         return [r for r in rows if r["law"] == v[0] and r.get("profile_model", "") == v[1] and r["set"] == s and r["grade"] == g and r["case"] == c]
 
     # Figure 12: SA of every case, one seed, a row per set, grade and variant.
-    combos = [(s, g) for s in SETS for g in grades_by_set[s]]
+    combos = [(s, g) for s in SETS for g in grades_by_set.get(s, [])]
     panels = [(s, g, v) for s, g in combos for v in variants]
-    fig, axes = plt.subplots(len(panels), len(FAULTS), figsize=(3 * len(FAULTS), 2.4 * len(panels)), sharex=True, squeeze=False)
+    if not all((v, s, g, c) in waves for s, g, v in panels for c, _ in cases):
+        panels = []  # a design that records no SA for some case: no SA figure
+    fig, axes = plt.subplots(max(1, len(panels)), len(cases), figsize=(3 * len(cases), 2.4 * max(1, len(panels))), sharex=True, squeeze=False)
     for i, (s, g, v) in enumerate(panels):
-        lim = max(np.max(np.abs(waves[(v, s, g, c)])) for c, _ in FAULTS)
-        for j, (c, d) in enumerate(FAULTS):
+        lim = max(np.max(np.abs(waves[(v, s, g, c)])) for c, _ in cases)
+        for j, (c, d) in enumerate(cases):
             sa = waves[(v, s, g, c)]
             ax = axes[i, j]
             ax.plot(np.arange(len(sa)) * 360 / len(sa), sa, lw=0.6)
@@ -488,18 +497,19 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
                 ax.set_ylabel("SA of acc_y [m/s²]")
             if i == len(panels) - 1:
                 ax.set_xlabel("gear angle [deg]")
-    fig.suptitle("Synchronous average over the gear revolution, seed 0, per contact law and profile model (cf. paper Figure 12)")
+    fig.suptitle("Synchronous average over the gear revolution, first recorded seed, per contact law and profile model (cf. paper Figure 12)")
     fig.tight_layout()
-    fig.savefig(out / "figure_sa.png", dpi=90)
+    if panels:
+        fig.savefig(out / "figure_sa.png", dpi=90)
     plt.close(fig)
 
     # Figure 14: RMS against kurtosis over the seeds; a panel per set and variant.
     fig, axes = plt.subplots(len(variants), len(combos), figsize=(6 * len(combos), 4.2 * len(variants)), squeeze=False)
-    colors = plt.cm.viridis(np.linspace(0, 0.95, len(FAULTS)))
+    colors = plt.cm.viridis(np.linspace(0, 0.95, len(cases)))
     for i, v in enumerate(variants):
         for j, (s, g) in enumerate(combos):
             ax = axes[i, j]
-            for (c, d), col in zip(FAULTS, colors):
+            for (c, d), col in zip(cases, colors):
                 these = sel(v, s, g, c)
                 ax.scatter([r["kurtosis"] for r in these], [r["rms"] for r in these], color=col, s=18, label=c + (f" {d * 1e3:g} mm" if d else " healthy"))
             ax.set_xscale("log")
@@ -517,7 +527,7 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
     for s, g in combos:
         for ind in INDICATORS:
             row = {"set": s, "grade": g, "indicator": ind}
-            row.update({label(v): detectable(rows, s, g, ind, v[0], v[1] or None) for v in variants})
+            row.update({label(v): detectable(rows, s, g, ind, v[0], v[1] or None, cases) for v in variants})
             paper = PAPER[s] if g == SETS[s]["grade"] else {"simulation": "", "experiment": ""}
             row.update({"paper_simulation": paper["simulation"], "paper_experiment": paper["experiment"]})
             table.append(row)
@@ -534,11 +544,11 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
                      + f" | {t['paper_simulation']} | {t['paper_experiment']} |")
     # The regime of each case: how much of the averaging window the drive flank is in contact.
     lines += ["", "Contact fraction of the averaging window (mean over the seeds; 1: the drive flank never separates):", "",
-              "| set | grade | variant | " + " | ".join(c for c, _ in FAULTS) + " | kinematic error / static deflection |",
-              "|---|---|---|" + "---|" * len(FAULTS) + "---|"]
+              "| set | grade | variant | " + " | ".join(c for c, _ in cases) + " | kinematic error / static deflection |",
+              "|---|---|---|" + "---|" * len(cases) + "---|"]
     for s, g in combos:
         for v in variants:
-            fr = [np.mean([r["contact_fraction"] for r in sel(v, s, g, c)]) for c, _ in FAULTS]
+            fr = [np.mean([r["contact_fraction"] for r in sel(v, s, g, c)]) for c, _ in cases]
             ratio = np.mean([r["kinematic_error_um"] / r["static_deflection_um"] for r in sel(v, s, g, "H")])
             lines.append(f"| {s} | {g} | {label(v)} | " + " | ".join(f"{x:.2f}" for x in fr) + f" | {ratio:.1f} |")
     md = "\n".join(lines) + "\n"
@@ -549,11 +559,11 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
         fig, ax = plt.subplots(figsize=(8, 5))
         styles = ["o-", "s--", "^:", "v-.", "D-", "x--"]
         pod_lines = ["", f"Probability of detection by {indicator} at {far:.0%} false alarms ({seeds} seeds), with its Clopper-Pearson 95 % interval:", "",
-                     "| variant | set | grade | " + " | ".join(c for c, _ in FAULTS[1:]) + " |", "|---|---|---|" + "---|" * (len(FAULTS) - 1)]
-        ds = [d * 1e3 for _, d in FAULTS[1:]]
+                     "| variant | set | grade | " + " | ".join(c for c, _ in cases[1:]) + " |", "|---|---|---|" + "---|" * (len(cases) - 1)]
+        ds = [d * 1e3 for _, d in cases[1:]]
         for i, v in enumerate(variants):
             for s, g in combos:
-                counts = pod(rows, s, g, indicator, far, v[0], v[1] or None)
+                counts = pod(rows, s, g, indicator, far, v[0], v[1] or None, cases)
                 p = [k / n for k, n in counts.values()]
                 band = [gd.clopper_pearson(k, n) for k, n in counts.values()]
                 line, = ax.plot(ds, p, styles[(i * len(combos) + combos.index((s, g))) % len(styles)], label=f"set {s}, grade {g}, {label(v)}")
@@ -572,61 +582,146 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
     return md
 
 
+def _toml(value):
+    """A TOML value of the simple kinds a design holds."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml(v) for v in value) + "]"
+    return repr(value)
+
+
+def paper_design(seeds=6, grades=None, laws=None, models=None, fmu=FMU):
+    """The paper study as a design (TOML text): sets A and B, healthy and F1..F5, `seeds` gear
+    pairs, each contact law and profile model, the SA recorded for the first seed. `grades` (one
+    list for both sets) replaces each set's own grade (A 10, B 7). With the defaults it is
+    examples/designs/paper.toml."""
+    table, model_table = contact_laws(fmu), profile_models(fmu)
+    laws = list(table) if laws is None else laws
+    models = list(model_table) if models is None else models
+    law_items = {int(i.value): i.name for i in enumeration(fmu, "ContactModel")}
+    lines = ["# The paper's study (docs/results.md, paper Table 4): sets A and B, healthy and F1..F5,",
+             "# each contact law and profile model; geardyn-study turns it into its figures and tables.",
+             f"seeds = {seeds}", 'set = ["A", "B"]', "", "[factors]",
+             f'"fault.diameter" = {_toml([d for _, d in FAULTS])}', f'"profile_model" = {_toml(models)}', ""]
+    for law in laws:
+        for g in grades or [None]:
+            lines += [f"[[members]]  # {LAW_LABELS.get(law, law)}", f'"mesh.contact_model" = {_toml(law_items[table[law]["mesh.contact_model"]])}',
+                      f'"mesh.corner_contact" = {_toml(table[law]["mesh.corner_contact"])}']
+            if g is not None:
+                lines += [f'"pinion.grade" = {g}', f'"gear.grade" = {g}']
+            lines.append("")
+    lines += ["[record]", f"settle_time = {SETTLE!r}", "sa = [0]  # the SA waveform of the first seed, for figure_sa.png"]
+    return "\n".join(lines) + "\n"
+
+
+def study_rows(design, ens, fmu=FMU):
+    """The dataset of a design as the study's rows (set, grade, case, law, profile model, seed,
+    indicators, regime) and the recorded SA waveforms {(variant, set, grade, case): SA}, with the
+    cases (fault diameters) it holds. A factor outside the study's axes joins the law's label."""
+    table = contact_laws(fmu)
+    model_names = {int(i.value): i.name for i in enumeration(fmu, "ProfileModel")}
+    law_names = {(int(v["mesh.contact_model"]), bool(v["mesh.corner_contact"])): k for k, v in table.items()}
+    axes = {"set", "seed", "fault.diameter", "profile_model", "mesh.contact_model", "mesh.corner_contact", "pinion.grade", "gear.grade"}
+    by_key = {r["key"]: r for r in ens.members.to_dict("records")}
+    diameters = sorted({(design.defaults | m["values"])["fault.diameter"] for m in design.members})
+    if 0.0 not in diameters:
+        raise ValueError("the study compares faults with healthy gears: the design needs fault.diameter = 0 among its levels")
+    named = {d: c for c, d in FAULTS}
+    cases = [(named.get(d, f"{d * 1e3:g} mm") if d else "H", d) for d in diameters]
+    case_of = dict((d, c) for c, d in cases)
+    rows, waves = [], {}
+    for m in design.members:
+        full = design.defaults | m["values"]
+        got = by_key[m["key"]]
+        law = law_names.get((int(full["mesh.contact_model"]), bool(full["mesh.corner_contact"])), f"contact model {full['mesh.contact_model']}")
+        extra = [f"{k} = {v}" for k, v in m["labels"].items() if k not in axes]
+        law = ", ".join([law] + extra)
+        gear_set = m["labels"].get("set", m.get("set", "A"))
+        row = {"law": law, "profile_model": model_names.get(int(full["profile_model"]), str(full["profile_model"])), "set": gear_set,
+               "grade": int(full["gear.grade"]), "case": case_of[full["fault.diameter"]], "diameter_mm": full["fault.diameter"] * 1e3,
+               "seed": m["labels"]["seed"], "revolutions": int(got["sa.revolutions"])}
+        row.update({k: float(got["sa." + k]) for k in INDICATORS})
+        for column, name in REGIME.items():
+            x = got[name]
+            row[column] = int(x) if column.endswith("class") else float(x) * (1e6 if column.endswith("_um") else 1.0)
+        rows.append(row)
+        variant = ((row["law"], row["profile_model"]), row["set"], row["grade"], row["case"])
+        if m["record_sa"] and variant not in waves:
+            waves[variant] = ens.sa(m["member"])
+    return rows, waves, cases
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default=str(ROOT / "out" / "paper_study"))
-    ap.add_argument("--seeds", type=int, default=6, help="gear pairs per case (paper: 6)")
+    ap.add_argument("--design", default=None, help="a design file to run and analyse instead of the paper's (docs/ensembles.md); "
+                    "its dataset goes to OUT/dataset")
+    ap.add_argument("--seeds", type=int, default=None, help="gear pairs per case (paper: 6)")
     ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
     ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
     ap.add_argument("--batch", type=int, default=None, help="runs per Dask task (default: about four tasks per worker)")
-    ap.add_argument("--contact", default="all",
+    ap.add_argument("--contact", default=None,
                     help="contact law: all (side by side), unilateral (the default, with corner contact), "
                          "unilateral-no-corner, or linear (the paper group's published simplification)")
-    ap.add_argument("--profile-model", default="all",
+    ap.add_argument("--profile-model", default=None,
                     help="profile model: all (side by side), as_manufactured (the default) or paper (the paper's model)")
     ap.add_argument("--indicator", default="kurtosis", help=f"the indicator of the PoD curves: one of {', '.join(INDICATORS)} (default kurtosis)")
     ap.add_argument("--fmu", default=str(FMU))
     args = ap.parse_args(argv)
-    table = contact_laws(args.fmu)
-    if args.contact != "all" and args.contact not in table:
-        ap.error(f"--contact {args.contact}: the FMU knows {', '.join(['all', *table])}")
-    laws = list(table) if args.contact == "all" else [args.contact]
-    model_table = profile_models(args.fmu)
-    if args.profile_model != "all" and args.profile_model not in model_table:
-        ap.error(f"--profile-model {args.profile_model}: the FMU knows {', '.join(['all', *model_table])}")
-    models = list(model_table) if args.profile_model == "all" else [args.profile_model]
+    from . import ensemble
 
-    try:
-        grades = {s: ([int(g) for g in args.grades.split(",")] if args.grades else [SETS[s]["grade"]]) for s in SETS}
-    except ValueError:
-        ap.error(f"--grades {args.grades}: comma-separated whole numbers")
-    # Checked against the FMU's own ranges before any cluster starts.
-    from .ensemble import _check_level, _variables
-
-    _, variables, enums = _variables(args.fmu)
-    problems = {p for s in SETS for g in grades[s] for p in [_check_level("gear.grade", g, variables["gear.grade"], enums)[1]] if p}
-    if problems:
-        ap.error("--grades: " + "; ".join(sorted(problems)))
     if args.indicator not in INDICATORS:
         ap.error(f"--indicator {args.indicator}: one of {', '.join(INDICATORS)}")
-    set_b = json.loads(SET_B.read_text())
-    variants = [(law, m) for m in models for law in laws]
-    jobs = [(v, s, g, c, d, seed) for v in variants for s in SETS for g in grades[s] for c, d in FAULTS for seed in range(args.seeds)]
-    wave_jobs = [(v, s, g, c, d) for v in variants for s in SETS for g in grades[s] for c, d in FAULTS]
-    print(f"{len(jobs)} runs and {len(wave_jobs)} waveforms: {len(laws)} contact laws x {len(models)} profile models x "
-          f"{sum(len(grades[s]) for s in SETS)} set-grades x {len(FAULTS)} faults x {args.seeds} seeds")
+    if args.design:
+        given = [o for o, v in [("--seeds", args.seeds), ("--grades", args.grades), ("--contact", args.contact),
+                                ("--profile-model", args.profile_model)] if v is not None]
+        if given:
+            ap.error(f"{', '.join(given)}: a design file names its own levels; give one or the other")
+        try:
+            text, source = pathlib.Path(args.design).read_text(), args.design
+        except OSError as e:
+            ap.error(f"--design: {e}")
+    else:
+        table = contact_laws(args.fmu)
+        contact = args.contact or "all"
+        if contact != "all" and contact not in table:
+            ap.error(f"--contact {contact}: the FMU knows {', '.join(['all', *table])}")
+        model_table = profile_models(args.fmu)
+        pm = args.profile_model or "all"
+        if pm != "all" and pm not in model_table:
+            ap.error(f"--profile-model {pm}: the FMU knows {', '.join(['all', *model_table])}")
+        try:
+            grades = [int(g) for g in args.grades.split(",")] if args.grades else None
+        except ValueError:
+            ap.error(f"--grades {args.grades}: comma-separated whole numbers")
+        seeds = 6 if args.seeds is None else args.seeds
+        text = paper_design(seeds, grades, None if contact == "all" else [contact], None if pm == "all" else [pm], args.fmu)
+        source = "the paper's design"
+    # Checked against the FMU's own ranges before any cluster starts.
+    try:
+        design = ensemble.Design(text, args.fmu, source)
+    except ensemble.DesignError as e:
+        ap.error(f"{source}: " + "; ".join(e.problems))
+    out = pathlib.Path(args.out)
     t0 = time.time()
-    tasks = [("indicators", s, g, c, d, seed, set_b, table[v[0]] | model_table[v[1]], v[0], v[1]) for v, s, g, c, d, seed in jobs]
-    tasks += [("waveform", s, g, d, 0, set_b, table[v[0]] | model_table[v[1]]) for v, s, g, c, d in wave_jobs]
-    results = dask_map(_task, tasks, args.fmu, args.scheduler, desc="runs and waveforms", batch=args.batch, unit="task")
-    rows = results[: len(jobs)]
-    waves = {(v, s, g, c): w for (v, s, g, c, _), w in zip(wave_jobs, results[len(jobs):])}
+    ensemble.run(design, out / "dataset", args.fmu, args.scheduler, args.batch)
+    ens = ensemble.open(out / "dataset")
+    try:
+        rows, waves, cases = study_rows(design, ens, args.fmu)
+    except ValueError as e:
+        ap.error(f"{source}: {e}")
     t1 = time.time()
-    md = write_outputs(rows, waves, grades, pathlib.Path(args.out), args.seeds, laws, models, args.indicator)
+    grades_by_set = {s: sorted({r["grade"] for r in rows if r["set"] == s}) for s in SETS}
+    laws = list(dict.fromkeys(r["law"] for r in rows))
+    models = list(dict.fromkeys(r["profile_model"] for r in rows))
+    md = write_outputs(rows, waves, grades_by_set, out, len(design.seeds), laws, models, args.indicator, cases)
     TIMES["figures and tables"] = time.time() - t1
     print(md)
     phases = ", ".join(f"{k} {v:.1f} s" for k, v in TIMES.items())
-    print(f"{len(rows)} runs and {len(waves)} waveforms in {time.time() - t0:.0f} s ({phases}); wrote {args.out}")
+    print(f"{len(rows)} members ({len(waves)} with their SA) in {time.time() - t0:.0f} s ({phases}); wrote {args.out}")
 
 
 if __name__ == "__main__":

@@ -33,9 +33,11 @@ pub struct IntegratingSensor {
     start: (f64, f64, f64),
 }
 
-/// A reading within this fraction of a sample period of a clock instant is on it: importers'
-/// time arithmetic leaves step ends a few ulps off the clock.
-const ON_CLOCK: f64 = 1e-9;
+/// A reading within this fraction of a sample period of a clock instant is on it: the time summed
+/// over many communication steps drifts from k / rate by more than a few ulps (4e-12 s after
+/// 40,000 steps of 40 us), and a sample taken one solver step late would share its master's
+/// communication step with the next one, which would hide it from the outputs.
+const ON_CLOCK: f64 = 1e-6;
 
 impl IntegratingSensor {
     /// A sensor at `rate` samples per second (> 0), started from a reading at `time`.
