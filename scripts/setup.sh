@@ -27,15 +27,16 @@ if [ ! -x .venv/bin/python ]; then
     echo "setup: creating .venv"
     "$PY" -m venv .venv
 fi
-# requirements.txt: what the jobs need; with --test also requirements-test.txt (pytest, ruff).
+# requirements.txt: what the jobs need; with --test also requirements-test.txt (pytest, ruff, and
+# requirements-classifier.txt's scikit-learn, which the README's classifier example needs).
 REQ=requirements.txt
 if [ "${1:-}" = "--test" ]; then
     REQ=requirements-test.txt
 fi
-if ! cat requirements.txt "$REQ" | cmp -s - .venv/.installed-$REQ 2>/dev/null; then
+if ! cat requirements*.txt | cmp -s - .venv/.installed-$REQ 2>/dev/null; then
     echo "setup: installing the pinned Python packages ($REQ)"
     .venv/bin/pip install -q --disable-pip-version-check -r "$REQ"
-    cat requirements.txt "$REQ" > .venv/.installed-$REQ
+    cat requirements*.txt > .venv/.installed-$REQ
 fi
 # The project's own package (python/geardyn), editable: the examples and tests import it.
 if ! cmp -s pyproject.toml .venv/.installed-pyproject 2>/dev/null; then

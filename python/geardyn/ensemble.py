@@ -251,7 +251,7 @@ class Design:
                     if key in keys:
                         problems.append(f"members {keys[key]} and {labels} are the same run: give each level once")
                     keys[key] = labels
-                    self.members.append({"member": len(self.members), "key": key, "labels": labels, "values": values, "stop": stop,
+                    self.members.append({"member": len(self.members), "key": key, "labels": labels, "values": values, "stop": stop, "set": gear_set,
                                          "step": step, "steps": steps, "record_sa": record_sa,
                                          "record": self.record,
                                          # The SA as the FMU defines it: points, settling time, sensor rate.

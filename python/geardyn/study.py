@@ -617,6 +617,14 @@ def paper_design(seeds=6, grades=None, laws=None, models=None, fmu=FMU):
     return "\n".join(lines) + "\n"
 
 
+def study_cases(design):
+    """The fault diameters of a design, or ValueError if the study cannot compare them."""
+    diameters = sorted({(design.defaults | m["values"])["fault.diameter"] for m in design.members})
+    if 0.0 not in diameters or len(diameters) < 2:
+        raise ValueError("the study compares faults with healthy gears: the design needs fault.diameter = 0 and a fault among its levels")
+    return diameters
+
+
 def study_rows(design, ens, fmu=FMU):
     """The dataset of a design as the study's rows (set, grade, case, law, profile model, seed,
     indicators, regime) and the recorded SA waveforms {(variant, set, grade, case): SA}, with the
@@ -626,9 +634,7 @@ def study_rows(design, ens, fmu=FMU):
     law_names = {(int(v["mesh.contact_model"]), bool(v["mesh.corner_contact"])): k for k, v in table.items()}
     axes = {"set", "seed", "fault.diameter", "profile_model", "mesh.contact_model", "mesh.corner_contact", "pinion.grade", "gear.grade"}
     by_key = {r["key"]: r for r in ens.members.to_dict("records")}
-    diameters = sorted({(design.defaults | m["values"])["fault.diameter"] for m in design.members})
-    if 0.0 not in diameters:
-        raise ValueError("the study compares faults with healthy gears: the design needs fault.diameter = 0 among its levels")
+    diameters = study_cases(design)
     named = {d: c for c, d in FAULTS}
     cases = [(named.get(d, f"{d * 1e3:g} mm") if d else "H", d) for d in diameters]
     case_of = dict((d, c) for c, d in cases)
@@ -639,7 +645,7 @@ def study_rows(design, ens, fmu=FMU):
         law = law_names.get((int(full["mesh.contact_model"]), bool(full["mesh.corner_contact"])), f"contact model {full['mesh.contact_model']}")
         extra = [f"{k} = {v}" for k, v in m["labels"].items() if k not in axes]
         law = ", ".join([law] + extra)
-        gear_set = m["labels"].get("set", m.get("set", "A"))
+        gear_set = m["set"]
         row = {"law": law, "profile_model": model_names.get(int(full["profile_model"]), str(full["profile_model"])), "set": gear_set,
                "grade": int(full["gear.grade"]), "case": case_of[full["fault.diameter"]], "diameter_mm": full["fault.diameter"] * 1e3,
                "seed": m["labels"]["seed"], "revolutions": int(got["sa.revolutions"])}
@@ -705,14 +711,14 @@ def main(argv=None):
         design = ensemble.Design(text, args.fmu, source)
     except ensemble.DesignError as e:
         ap.error(f"{source}: " + "; ".join(e.problems))
+    try:
+        study_cases(design)
+    except ValueError as e:
+        ap.error(f"{source}: {e}")
     out = pathlib.Path(args.out)
     t0 = time.time()
     ensemble.run(design, out / "dataset", args.fmu, args.scheduler, args.batch)
-    ens = ensemble.open(out / "dataset")
-    try:
-        rows, waves, cases = study_rows(design, ens, args.fmu)
-    except ValueError as e:
-        ap.error(f"{source}: {e}")
+    rows, waves, cases = study_rows(design, ensemble.open(out / "dataset"), args.fmu)
     t1 = time.time()
     grades_by_set = {s: sorted({r["grade"] for r in rows if r["set"] == s}) for s in SETS}
     laws = list(dict.fromkeys(r["law"] for r in rows))

@@ -272,3 +272,16 @@ def test_an_input_as_a_time_series_is_applied_and_labelled_by_name(fmu_path, tmp
     assert r["sa.rms"][-1] == m["sa.rms"][1]
     assert m["sa.rms"][1] != m["sa.rms"][0]  # the load rose within the averaging window
     assert np.isfinite(m["sa.rms"]).all()
+
+
+def test_the_readme_s_classifier_example_runs_and_scores(fmu_path, tmp_path):
+    # As the README shows it: the design, geardyn-ensemble, then examples/classifier.py.
+    out = tmp_path / "classifier"
+    subprocess.run(CLI + [str(ROOT / "examples" / "designs" / "classifier.toml"), "--out", str(out)], cwd=ROOT, check=True,
+                   capture_output=True)
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "classifier.py"), str(out)], cwd=ROOT, capture_output=True, text=True,
+                       check=True)
+    assert "120 members; trained on 20 gear pairs, tested on 10" in r.stdout, r.stdout
+    auc = float(re.search(r"ROC AUC (\S+)", r.stdout).group(1))
+    # Better than chance on pairs it never saw.
+    assert auc > 0.6, r.stdout

@@ -96,14 +96,47 @@ def test_pod_counts_faulty_runs_above_the_healthy_quantile():
     assert counts["F1"] == (3, 4) and counts["F2"] == (0, 0)
 
 
+def test_the_shipped_paper_design_is_the_study_s_own():
+    from conftest import ROOT
+
+    assert ps.paper_design() == (ROOT / "examples" / "designs" / "paper.toml").read_text()
+
+
+def test_the_study_analyses_any_design_file(tmp_path, fmu_path):
+    # A design of one's own: set B at two loads, healthy and two fault sizes, SA of seed 1. The
+    # load joins the variant's label; the cases are the design's diameters; the dataset is kept.
+    design = tmp_path / "mine.toml"
+    design.write_text('seeds = 3\nset = "B"\n[factors]\n"fault.diameter" = [0.0, 2.0e-3, 3.0e-3]\n"brake.torque" = [10.0, 30.0]\n'
+                      '[record]\nsettle_time = 0.1\nrevolutions = 4\nsa = [1]\n')
+    ps.main(["--design", str(design), "--out", str(tmp_path / "out"), "--indicator", "fm4"])
+    out = tmp_path / "out"
+    lines = (out / "runs.csv").read_text().splitlines()
+    assert len(lines) == 1 + 3 * 2 * 3
+    md = (out / "detectability.md").read_text()
+    assert "GearDyn, unilateral, brake.torque = 10.0, as_manufactured" in md and "GearDyn, unilateral, brake.torque = 30.0, as_manufactured" in md
+    assert "| B | 7 | fm4 |" in md and "| set | grade | variant | H | 2 mm | F3 |" in md
+    assert (out / "figure_sa.png").stat().st_size > 0
+    from geardyn import ensemble
+
+    assert len(ensemble.open(out / "dataset").members) == 18
+
+
 def test_bad_options_are_refused_before_any_cluster_starts(tmp_path, capsys):
     import time
 
     import pytest
+    from conftest import ROOT
+
+    own = ROOT / "examples" / "designs" / "own_gears.toml"
+    faulty = tmp_path / "faulty.toml"
+    faulty.write_text('[factors]\n"fault.diameter" = [3e-3]\n')
 
     for argv, message in [(["--grades", "13"], "gear.grade = 13 is out of range: allowed [1, 12]"),
                           (["--indicator", "kurt"], "--indicator kurt: one of rms, kurtosis"),
-                          (["--grades", "7,x"], "--grades 7,x: comma-separated whole numbers")]:
+                          (["--grades", "7,x"], "--grades 7,x: comma-separated whole numbers"),
+                          (["--design", str(own), "--seeds", "3"], "--seeds: a design file names its own levels"),
+                          (["--design", str(faulty)], "needs fault.diameter = 0 and a fault"),
+                          (["--design", str(tmp_path / "nope.toml")], "--design: [Errno 2]")]:
         t0 = time.perf_counter()
         with pytest.raises(SystemExit) as e:
             ps.main(argv + ["--out", str(tmp_path / "never")])
