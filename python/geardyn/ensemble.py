@@ -479,12 +479,16 @@ def run(design, out, fmu=ps.FMU, scheduler=None, batch=None, log=print):
     # The estimate from a measured rate: one member run here first (its result is kept), after
     # the FMU is loaded, so that the rate is a run's.
     ps.runner(fmu)
-    probe = run_member(fmu, todo[0])
+    # The probe is of the most common kind: a member that records a waveform steps at the
+    # sensor's rate and costs about twice one that does not.
+    recording = sum(m["record_sa"] for m in todo) * 2 > len(todo)
+    first = next(m for m in todo if m["record_sa"] == recording)
+    probe = run_member(fmu, first)
     _write_chunk(out, [probe], {"guid": design.guid, "version": design.version})
-    rate = todo[0]["stop"] / probe["row"]["wall_time"]
+    rate = first["stop"] / probe["row"]["wall_time"]
     workers = os.cpu_count() or 1
-    log(f"measured {rate:.1f} simulated s per wall s; estimate {sum(m['stop'] for m in todo[1:]) / rate / workers:.0f} s on {workers} local workers")
-    rest = todo[1:]
+    rest = [m for m in todo if m is not first]
+    log(f"measured {rate:.1f} simulated s per wall s; estimate {sum(m['stop'] for m in rest) / rate / workers:.0f} s on {workers} local workers")
     if rest:
         meta = {"guid": design.guid, "version": design.version}
         ps.dask_map(run_member, [(m,) for m in rest], fmu, scheduler, desc="members", batch=batch,
