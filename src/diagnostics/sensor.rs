@@ -87,7 +87,16 @@ impl IntegratingSensor {
     /// Whether a restored sensor is one this code could have built at `rate`.
     pub fn check(&self, rate: f64) -> Result<(), String> {
         let finite = |t: &(f64, f64, f64)| t.0.is_finite() && t.1.is_finite() && t.2.is_finite();
-        if self.rate != rate || !finite(&self.prev) || !finite(&self.start) || self.start.0 > self.prev.0 {
+        let (period, next) = (1.0 / rate, self.instant(self.next));
+        // The period starts at the last instant (at most ON_CLOCK after the last reading), the
+        // next instant comes after it, and no instant before the last reading was skipped.
+        if self.rate != rate
+            || !finite(&self.prev)
+            || !finite(&self.start)
+            || self.start.0 > self.prev.0 + ON_CLOCK * period
+            || next <= self.start.0
+            || next + ON_CLOCK * period < self.prev.0
+        {
             return Err("sensor in the state is inconsistent".into());
         }
         Ok(())
@@ -138,6 +147,25 @@ mod tests {
             assert_eq!(s.index, k as u64 + 1);
             assert!((s.value - 5.0).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn a_sensor_taken_mid_run_passes_its_own_check_and_a_tampered_one_does_not() {
+        let mut s = IntegratingSensor::new(25_000.0, 0.0, 0.0, 0.0);
+        for k in 1..=1003 {
+            // Step ends a hair past the instants, as summed communication times leave them.
+            let t = k as f64 * 8e-6 * (1.0 + 1e-13);
+            s.push(t, t, t, |_| {});
+            assert!(s.check(25_000.0).is_ok(), "step {k}");
+        }
+        assert!(s.check(50_000.0).is_err());
+        let mut skipped = s.clone();
+        skipped.next -= 3;
+        assert!(skipped.check(25_000.0).is_err());
+        let mut ahead = s.clone();
+        ahead.next += 1;
+        ahead.start.0 = ahead.instant(ahead.next);
+        assert!(ahead.check(25_000.0).is_err());
     }
 
     #[test]
