@@ -2,8 +2,8 @@
 
 The same definitions as the FMU's online indicators (src/diagnostics). The FMU averages its
 sensor's samples (docs/model.md §9): read `sensor.time`, `sensor.angle` and `sensor.acceleration`
-at any output rate that is a multiple of `sensor.sample_rate`, and `sensor_average` gives the
-FMU's own average, whose `indicators` equal its `sa.*` values.
+at any output rate at or above `sensor.sample_rate`, and `sensor_average` gives the FMU's own
+average, whose `indicators` equal its `sa.*` values.
 
 - sensor_samples(time, angle, value): the sensor's samples from outputs read at any such rate;
 - sensor_average(time, angle, value, points, settle_time): the FMU's synchronous average;
@@ -46,16 +46,19 @@ def synchronous_average(angle, values, points=1024, start_angle=None):
 SENSOR_OUTPUTS = ["sensor.time", "sensor.angle", "sensor.acceleration"]
 
 
-def sensor_samples(time, angle, value, rate=25_000.0):
+def sensor_samples(time, angle, value, rate=None):
     """The sensor's samples from the outputs `sensor.time`, `sensor.angle`, `sensor.acceleration`
     read at a master's output points: each sample once, in order. The outputs hold the latest
     sample, so reading faster than the sensor repeats it; reading slower loses samples, which is
-    refused (the average would no longer be the FMU's). `rate` is the FMU's sensor.sample_rate.
+    refused (the average would no longer be the FMU's). `rate` is the FMU's sensor.sample_rate;
+    without it, the shortest period between the samples read (which a gap cannot shorten).
     Returns (time, angle, value) arrays."""
     time, angle, value = (np.asarray(x, dtype=float) for x in (time, angle, value))
     keep = time > 0
     keep[1:] &= time[1:] != time[:-1]
     time, angle, value = time[keep], angle[keep], value[keep]
+    if rate is None:
+        rate = 1.0 / np.min(np.diff(time)) if len(time) > 1 else 1.0
     gaps = np.diff(np.rint(time * rate))
     if len(gaps) and gaps.max() > 1:
         raise ValueError(f"sensor samples are missing: {int(np.sum(gaps - 1))} of {int(np.sum(gaps)) + 1} were not read; "
@@ -63,7 +66,7 @@ def sensor_samples(time, angle, value, rate=25_000.0):
     return time, angle, value
 
 
-def sensor_average(time, angle, value, points=1024, settle_time=0.3, rate=25_000.0):
+def sensor_average(time, angle, value, points=1024, settle_time=0.3, rate=None):
     """The FMU's online synchronous average of its sensor's samples (docs/model.md §9): from the
     first whole revolution starting at the first sample at or after the settling time. Takes the
     outputs as read (see sensor_samples). Returns (average, revolutions), or (None, 0)."""

@@ -161,8 +161,13 @@ class Design:
         problems = []
         known = {"seeds", "factors", "fixed", "set", "bodies", "members", "record"}
         problems += [f"{source}: unknown key {k!r} (allowed: {', '.join(sorted(known))})" for k in d if k not in known]
+        for table in ("fixed", "factors", "record"):
+            if not isinstance(d.get(table, {}), dict):
+                raise DesignError(problems + [f"{table}: a table ([{table}]), not {d[table]!r}"])
         md, variables, enums = _variables(fmu)
         self.guid, self.version = md.guid, md.generationTool
+        # The FMU's bytes: a folder is resumed only by the very FMU that began it.
+        self.fmu_hash = hashlib.sha256(pathlib.Path(fmu).read_bytes()).hexdigest()[:16]
         sets = d.get("set", "A")
         set_factor = isinstance(sets, list)
         sets = sets if set_factor else [sets]
@@ -204,13 +209,25 @@ class Design:
                 raise DesignError(problems + ["members: a non-empty array of tables ([[members]])"])
             member_rows = [{n: check(n, v) for n, v in m.items()} for m in explicit]
             member_names = sorted({n for m in explicit for n in m})
+            if "seed" in member_names:
+                problems.append("seed: give the seeds as `seeds`, not in [[members]]")
+            if "sa.settle_time" in member_names:
+                problems.append("sa.settle_time: give it as record.settle_time, not in [[members]]")
             problems += [f"{n}: in both [[members]] and [factors] or [fixed]" for n in member_names if n in factors or n in fixed]
         else:
             member_rows, member_names = [{}], []
         # The explicit members, crossed with the factors (and below with the sets and seeds).
         names = (["set"] if set_factor else []) + member_names + list(factors)
         rows = [m | dict(zip(factors, combo)) for m in member_rows for combo in itertools.product(*factors.values())]
+        # A series' name labels it: two different series may not share one.
+        series = {}
+        for r in rows:
+            for n, v in r.items():
+                if isinstance(v, dict) and series.setdefault((n, v["name"]), v) != v:
+                    problems.append(f"{n} = {v['name']}: two different time series share this name")
         self._record(d.get("record", {}), variables, problems)
+        if isinstance(self.sa, list):
+            problems += [f"record.sa: seed {x} is not among the design's seeds" for x in self.sa if x not in seeds]
         # Own gears: bodies that follow the geometry, or a refusal naming what is missing.
         changed = sorted(n for n in GEOMETRY if n in names or n in fixed)
         given = {n for n in BODIES if n in names or n in fixed}
@@ -243,10 +260,11 @@ class Design:
                                         "1 rad/s in magnitude, for the run's length to follow from its revolutions")
                         continue
                     stop = self._duration(full)
-                    # The key names what the member computes: its values, its run length and grid.
                     record_sa = self.sa is True or (isinstance(self.sa, list) and seed in self.sa)
-                    step, steps = self.grid(full, stop, record_sa)
-                    key = hashlib.sha256(json.dumps([values, stop, step], sort_keys=True).encode()).hexdigest()[:16]
+                    step, steps = self.grid(full, stop, record_sa, problems)
+                    # The key names what the member computes and records: every value (defaults
+                    # too, so a default given explicitly is the same run), run length, grid.
+                    key = hashlib.sha256(json.dumps([full, stop, step, record_sa, self.signals], sort_keys=True).encode()).hexdigest()[:16]
                     labels = ({"set": gear_set} if set_factor else {}) | {n: _label(row[n], n in textual) for n in row} | {"seed": seed}
                     if key in keys:
                         problems.append(f"members {keys[key]} and {labels} are the same run: give each level once")
@@ -300,8 +318,8 @@ class Design:
                     problems.append(f"record.signals.variables: {n} is {variables[n].type}: only Real signals are recorded")
             rate, start, stop = sig.get("rate", 25_000.0), sig.get("start", self.settle), sig.get("stop")
             num = (int, float)
-            if not (isinstance(rate, num) and not isinstance(rate, bool) and 1.0 <= rate <= 1e6):
-                problems.append(f"record.signals.rate = {rate!r}: allowed [1, 1e6] Hz")
+            if not (isinstance(rate, num) and not isinstance(rate, bool) and 1.0 <= rate <= 125_000.0):
+                problems.append(f"record.signals.rate = {rate!r}: allowed [1, 125000] Hz (at most one sample per solver step)")
                 rate = 25_000.0
             if not (isinstance(start, num) and not isinstance(start, bool) and start >= 0):
                 problems.append(f"record.signals.start = {start!r}: allowed a time >= 0 s")
@@ -312,23 +330,29 @@ class Design:
             self.signals = {"variables": names, "rate": float(rate), "start": float(start), "stop": None if stop is None else float(stop)}
         self.record = {"signals": self.signals}
 
-    def grid(self, values, stop, record_sa=False):
+    def grid(self, values, stop, record_sa=False, problems=None):
         """A member's communication step and step count. Steps are whole multiples of the solver's
-        step, so every member's trajectory is the same bits whatever it records: 20 steps for the
-        indicators alone; the sensor's period where the SA is recorded (its samples are read once
-        each); the signals' period; at most record.input_step with a time-series input."""
+        step, so every member's trajectory is the same bits whatever it records: about 20 steps
+        for the indicators alone; the sensor's period where the SA is recorded (its samples are
+        read once each); with signals, the sensor's period wherever the design records an SA (so
+        that every member's window has one rate), else the signals' period in whole solver steps;
+        at most record.input_step with a time-series input."""
         solver = values["solver.step"]
+        rate = values["sensor.sample_rate"]
+        sensor = 1.0 / rate if rate > 0 else solver
         periods = []
-        if record_sa:
-            periods.append(1.0 / values["sensor.sample_rate"] if values["sensor.sample_rate"] > 0 else solver)
-        if self.signals:
-            periods.append(1.0 / self.signals["rate"])
+        if record_sa or (self.signals and self.sa is not False):
+            periods.append(sensor)
+        elif self.signals:
+            periods.append(solver * max(1, round(1.0 / self.signals["rate"] / solver)))
         if any(isinstance(v, dict) for v in values.values()):
             periods.append(self.input_step)
         if periods:
             step = min(periods)
             m = step / solver
-            if m >= 1 and abs(m - round(m)) > 1e-9:
+            if m < 1 - 1e-9 and problems is not None:
+                problems.append(f"sensor.sample_rate = {rate}: recording needs a sample period of at least solver.step = {solver} s")
+            if abs(m - round(m)) > 1e-9:
                 step = solver * max(1, math.floor(m))
         else:
             step = solver * max(1, round(stop / 20 / solver))
@@ -364,8 +388,10 @@ def run_member(fmu, member):
     t0 = time.perf_counter()
     values = member["values"]
     record_sa, signals = member["record_sa"], member["record"]["signals"]
-    constant = {n: v for n, v in values.items() if not isinstance(v, dict)}
     inputs = {n: _series(v) for n, v in values.items() if isinstance(v, dict)}
+    # A series' value at t = 0 is also its start value: the FMU initialises (its static
+    # equilibrium) there.
+    constant = {n: v for n, v in values.items() if not isinstance(v, dict)} | {n: f(0.0) for n, f in inputs.items()}
     # What is needed after every step, and what only at the end.
     outputs = list(gd.SENSOR_OUTPUTS) if record_sa else []
     if signals:
@@ -457,8 +483,9 @@ def run(design, out, fmu=ps.FMU, scheduler=None, batch=None, log=print):
     done = _done_keys(out) if (out / "chunks").is_dir() else set()
     if meta_file.exists():
         held = json.loads(meta_file.read_text())
-        if (held["guid"], held["version"]) != (design.guid, design.version):
-            raise DesignError([f"{out} was made by another FMU ({held['version']}, {held['guid']}); choose another --out"])
+        if (held["guid"], held["version"], held.get("fmu")) != (design.guid, design.version, design.fmu_hash):
+            raise DesignError([f"{out} was made by another FMU ({held['version']}, GUID {held['guid']}, file {held.get('fmu')}); "
+                               "choose another --out"])
     # A design may grow (more seeds, more levels) over a folder; one that drops done members may not.
     foreign = done - {m["key"] for m in design.members}
     if foreign:
@@ -466,8 +493,10 @@ def run(design, out, fmu=ps.FMU, scheduler=None, batch=None, log=print):
     (out / "chunks").mkdir(parents=True, exist_ok=True)
     _sweep(out)
     for name, text in [("design.toml", design.text),
-                       ("design.json", json.dumps({"format": FORMAT, "guid": design.guid, "version": design.version,
-                                                   "factors": design.factors, "members": len(design.members)}, indent=1))]:
+                       ("design.json", json.dumps({"format": FORMAT, "guid": design.guid, "version": design.version, "fmu": design.fmu_hash,
+                                                   "factors": design.factors, "members": len(design.members),
+                                                   # The design's order: members are numbered by it when the folder is read.
+                                                   "keys": [m["key"] for m in design.members]}, indent=1))]:
         tmp = out / (name + ".part")
         tmp.write_text(text)
         os.replace(tmp, out / name)
@@ -554,6 +583,9 @@ def open(path):  # noqa: A001 - the datastore's verb
     files = sorted((path / "chunks").glob("chunk-*.parquet"))
     members = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
     if len(members):
+        # Numbered by the design last run over the folder: one that grew renumbers its members.
+        order = {k: i for i, k in enumerate(meta["keys"])}
+        members["member"] = members["key"].map(order).astype("int64")
         members = members.sort_values("member").reset_index(drop=True)
     return Ensemble(members, meta, path)
 

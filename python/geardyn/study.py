@@ -37,6 +37,7 @@ installed (README, "Studies on a cluster"), not the repository. Runs go several 
 import argparse
 import csv
 import ctypes
+import hashlib
 import json
 import logging
 import math
@@ -56,6 +57,7 @@ FAULTS = [("H", 0.0), ("F1", 1.5e-3), ("F2", 2.5e-3), ("F3", 3.0e-3), ("F4", 3.5
 SETS = {"A": {"teeth": (17, 49), "grade": 10, "label": "set A (low quality)"},
         "B": {"teeth": (17, 38), "grade": 7, "label": "set B (high quality)"}}
 SETTLE = 0.3
+SOLVER_STEP = 8e-6  # the FMU's default solver.step
 MOTOR = 2 * math.pi * 40
 INDICATORS = ["rms", "kurtosis", "crest_factor", "fm0", "fm4", "m6a", "m8a", "energy_ratio"]
 # What the paper found (§4.2): the smallest severity at which the fault shows.
@@ -320,7 +322,13 @@ def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None,
     window, the pair's kinematic error and static deflection (µm) and the gears' inspected
     classes. Cheap: few communication steps."""
     names = ["sa." + k for k in INDICATORS] + ["sa.revolutions"] + list(REGIME.values())
-    r = runner(fmu).run(start_values(gear_set, grade, diameter, seed, set_b, extra), duration(gear_set), 20, names)
+    start = start_values(gear_set, grade, diameter, seed, set_b, extra)
+    # About 20 communication steps of whole solver steps: the same trajectory, bit for bit, as
+    # sa_waveform's 25 kHz steps and an ensemble member's.
+    solver = start.get("solver.step", SOLVER_STEP)
+    step = solver * max(1, round(duration(gear_set) / 20 / solver))
+    steps = math.ceil(duration(gear_set) / step - 1e-9)
+    r = runner(fmu).run(start, steps * step, steps, [], step=step, final=names)
     row = {"law": law, "profile_model": model, "set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
            "revolutions": int(r["sa.revolutions"][-1])}
     row.update({k: float(r["sa." + k][-1]) for k in INDICATORS})
@@ -334,14 +342,14 @@ def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None, extra=None, si
     """The SA itself (for the figure, or of another signal). Of vibration.acceleration_y it is the
     FMU's own average of its sensor's samples (docs/model.md §9), whose indicators runs.csv holds;
     another signal is sampled at 25 kHz and averaged the same way."""
-    stop = duration(gear_set)
     start = start_values(gear_set, grade, diameter, seed, set_b, extra)
-    steps = int(round(stop / 4e-5))
+    period = 1.0 / 25_000.0  # the sensor's (and the paper's) rate: 5 solver steps
+    steps = math.ceil(duration(gear_set) / period - 1e-9)
     if signal == "vibration.acceleration_y":
-        r = runner(fmu).run(start, stop, steps, gd.SENSOR_OUTPUTS)
-        sa, _ = gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, SETTLE)
+        r = runner(fmu).run(start, steps * period, steps, gd.SENSOR_OUTPUTS, step=period)
+        sa, _ = gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, SETTLE, 25_000.0)
         return sa
-    r = runner(fmu).run(start, stop, steps, ["gear.angle", signal])
+    r = runner(fmu).run(start, steps * period, steps, ["gear.angle", signal], step=period)
     i0 = gd.settle_index(r["time"], SETTLE)
     sa, _ = gd.synchronous_average(r["gear.angle"], r[signal], 1024, r["gear.angle"][i0])
     return sa
@@ -501,6 +509,8 @@ def write_outputs(rows, waves, grades_by_set, out, seeds, laws, models=("",), in
     fig.tight_layout()
     if panels:
         fig.savefig(out / "figure_sa.png", dpi=90)
+    else:
+        (out / "figure_sa.png").unlink(missing_ok=True)  # not one left from another design
     plt.close(fig)
 
     # Figure 14: RMS against kurtosis over the seeds; a panel per set and variant.
@@ -644,6 +654,8 @@ def study_rows(design, ens, fmu=FMU):
         got = by_key[m["key"]]
         law = law_names.get((int(full["mesh.contact_model"]), bool(full["mesh.corner_contact"])), f"contact model {full['mesh.contact_model']}")
         extra = [f"{k} = {v}" for k, v in m["labels"].items() if k not in axes]
+        if full["pinion.grade"] != full["gear.grade"]:
+            extra.append(f"pinion.grade = {full['pinion.grade']}")
         law = ", ".join([law] + extra)
         gear_set = m["set"]
         row = {"law": law, "profile_model": model_names.get(int(full["profile_model"]), str(full["profile_model"])), "set": gear_set,
@@ -716,9 +728,18 @@ def main(argv=None):
     except ValueError as e:
         ap.error(f"{source}: {e}")
     out = pathlib.Path(args.out)
+    # A dataset per design and FMU: a rerun resumes its own, and other options or a rebuilt FMU
+    # get a fresh one beside it.
+    dataset = out / f"dataset-{hashlib.sha256((text + design.fmu_hash).encode()).hexdigest()[:12]}"
     t0 = time.time()
-    ensemble.run(design, out / "dataset", args.fmu, args.scheduler, args.batch)
-    rows, waves, cases = study_rows(design, ensemble.open(out / "dataset"), args.fmu)
+    try:
+        ensemble.run(design, dataset, args.fmu, args.scheduler, args.batch)
+    except (ensemble.DesignError, RuntimeError, ValueError, OSError) as e:
+        print(f"geardyn-study: {e}", file=sys.stderr)
+        print(f"geardyn-study: the members done so far are kept in {dataset}: the same command resumes", file=sys.stderr)
+        sys.exit(2)
+    print(f"dataset: {dataset}")
+    rows, waves, cases = study_rows(design, ensemble.open(dataset), args.fmu)
     t1 = time.time()
     grades_by_set = {s: sorted({r["grade"] for r in rows if r["set"] == s}) for s in SETS}
     laws = list(dict.fromkeys(r["law"] for r in rows))

@@ -84,18 +84,24 @@ impl IntegratingSensor {
         self.prev = (time, angle, velocity);
     }
 
-    /// Whether a restored sensor is one this code could have built at `rate`.
-    pub fn check(&self, rate: f64) -> Result<(), String> {
+    /// Whether a restored sensor is one this code could have built at `rate`, with its last
+    /// reading at the model's `time`.
+    pub fn check(&self, rate: f64, time: f64) -> Result<(), String> {
         let finite = |t: &(f64, f64, f64)| t.0.is_finite() && t.1.is_finite() && t.2.is_finite();
         let (period, next) = (1.0 / rate, self.instant(self.next));
-        // The period starts at the last instant (at most ON_CLOCK after the last reading), the
-        // next instant comes after it, and no instant before the last reading was skipped.
+        let tol = ON_CLOCK * period;
+        // The last reading is the model's time; the period starts at the last instant (or at the
+        // start of the run) and at most ON_CLOCK after that reading; the next instant comes after
+        // it, and no instant before the last reading was skipped.
+        let last_instant = if self.next > 0 { self.instant(self.next - 1) } else { f64::NEG_INFINITY };
         if self.rate != rate
             || !finite(&self.prev)
             || !finite(&self.start)
-            || self.start.0 > self.prev.0 + ON_CLOCK * period
+            || (self.prev.0 - time).abs() > tol
+            || self.start.0 > self.prev.0 + tol
+            || self.start.0 + tol < last_instant
             || next <= self.start.0
-            || next + ON_CLOCK * period < self.prev.0
+            || next + tol < self.prev.0
         {
             return Err("sensor in the state is inconsistent".into());
         }
@@ -146,6 +152,8 @@ mod tests {
         for (k, s) in out.iter().enumerate() {
             assert_eq!(s.index, k as u64 + 1);
             assert!((s.value - 5.0).abs() < 1e-9);
+            // The angle (10 t) interpolated at the period's ends, placed at its middle.
+            assert!((s.angle - 10.0 * (s.time - 2e-5)).abs() < 1e-12, "{} {}", s.angle, s.time);
         }
     }
 
@@ -156,16 +164,21 @@ mod tests {
             // Step ends a hair past the instants, as summed communication times leave them.
             let t = k as f64 * 8e-6 * (1.0 + 1e-13);
             s.push(t, t, t, |_| {});
-            assert!(s.check(25_000.0).is_ok(), "step {k}");
+            assert!(s.check(25_000.0, t).is_ok(), "step {k}");
         }
-        assert!(s.check(50_000.0).is_err());
+        let t = s.prev.0;
+        assert!(s.check(50_000.0, t).is_err());
+        assert!(s.check(25_000.0, t + 1e-3).is_err(), "a sensor from another time");
+        let mut behind = s.clone();
+        behind.next -= 3;
+        assert!(behind.check(25_000.0, t).is_err(), "instants before the last reading never taken");
         let mut skipped = s.clone();
-        skipped.next -= 3;
-        assert!(skipped.check(25_000.0).is_err());
+        skipped.next += 1;
+        assert!(skipped.check(25_000.0, t).is_err(), "an instant skipped");
         let mut ahead = s.clone();
         ahead.next += 1;
         ahead.start.0 = ahead.instant(ahead.next);
-        assert!(ahead.check(25_000.0).is_err());
+        assert!(ahead.check(25_000.0, t).is_err());
     }
 
     #[test]

@@ -34,6 +34,20 @@ pub struct Snapshot {
     indicators: Indicators,
 }
 
+/// The indicators by their output names.
+fn named(i: &Indicators) -> [(&'static str, f64); 8] {
+    [
+        ("sa.rms", i.rms),
+        ("sa.kurtosis", i.kurtosis),
+        ("sa.crest_factor", i.crest_factor),
+        ("sa.fm0", i.fm0),
+        ("sa.fm4", i.fm4),
+        ("sa.m6a", i.m6a),
+        ("sa.m8a", i.m8a),
+        ("sa.energy_ratio", i.energy_ratio),
+    ]
+}
+
 /// One internal step's observation into the sensor and the online average.
 fn observe(o: &Observation, sensor: &mut Option<IntegratingSensor>, last: &mut Sample, sa: &mut OnlineSynchronousAverage) {
     match sensor {
@@ -192,6 +206,15 @@ impl CoSimulation for GearDynFmu {
         let ix = indices();
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
         let rate = values.real(ix.sensor_rate);
+        if rate > 0.0 && rate < 1.0 {
+            // Below 1 Hz a sensor is no sensor (and 1/rate overflows near the smallest doubles).
+            return Err(ModelError::OutOfRange {
+                name: variables::SENSOR_RATE.0.into(),
+                value: format!("{rate}"),
+                allowed: "0 (the point value at every solver step) or [1, 1e7] Hz".into(),
+                reason: String::new(),
+            });
+        }
         let o = sim.observation();
         let sensor = (rate > 0.0).then(|| IntegratingSensor::new(rate, o.time, o.gear_angle, o.velocity_y));
         let last = Sample { index: 0, time: o.time, angle: o.gear_angle, value: 0.0 };
@@ -216,7 +239,15 @@ impl CoSimulation for GearDynFmu {
         // Indicators change only with a new whole revolution: computed once per revolution.
         if self.sa.revolutions() != before {
             if let Some(avg) = self.sa.average() {
-                self.indicators = indicators(&avg, self.sim.parameters().gear.teeth as usize);
+                let ind = indicators(&avg, self.sim.parameters().gear.teeth as usize);
+                // Never a non-finite output with fmi2OK: a constant or overflowing average has
+                // no moments.
+                if let Some((name, x)) = named(&ind).into_iter().find(|(_, x)| !x.is_finite()) {
+                    return Err(ModelError::StepFailed(format!(
+                        "{name} = {x}: the synchronous average has no finite moments (constant or overflowing)"
+                    )));
+                }
+                self.indicators = ind;
             }
         }
         Ok(())
@@ -240,7 +271,7 @@ impl CoSimulation for GearDynFmu {
         self.sim.check_state(&s.sim).map_err(ModelError::BadState)?;
         s.sa.check(self.sa.points()).map_err(ModelError::BadState)?;
         match (&s.sensor, &self.sensor) {
-            (Some(a), Some(b)) => a.check(b.rate()).map_err(ModelError::BadState)?,
+            (Some(a), Some(b)) => a.check(b.rate(), s.sim.time).map_err(ModelError::BadState)?,
             (None, None) => {}
             _ => return Err(ModelError::BadState("sensor in the state is not this instance's (sensor.sample_rate differs)".into())),
         }
@@ -248,10 +279,17 @@ impl CoSimulation for GearDynFmu {
         if !(l.time.is_finite() && l.angle.is_finite() && l.value.is_finite()) {
             return Err(ModelError::BadState("sensor sample in the state is not finite".into()));
         }
-        let i = &s.indicators;
-        for (name, x) in [("sa.rms", i.rms), ("sa.kurtosis", i.kurtosis), ("sa.crest_factor", i.crest_factor), ("sa.fm4", i.fm4)] {
+        for (name, x) in named(&s.indicators) {
             if !x.is_finite() {
                 return Err(ModelError::BadState(format!("{name} = {x} in the state is not finite")));
+            }
+        }
+        // The average itself must have finite moments, or the next revolution would publish
+        // non-finite indicators (a crafted buffer can pass every other check).
+        if let Some(avg) = s.sa.average() {
+            let ind = indicators(&avg, self.sim.parameters().gear.teeth as usize);
+            if let Some((name, x)) = named(&ind).into_iter().find(|(_, x)| !x.is_finite()) {
+                return Err(ModelError::BadState(format!("the synchronous average in the state gives {name} = {x}")));
             }
         }
         self.sim.set_state(s.sim);

@@ -27,6 +27,8 @@ def direct(fmu, values, step, steps, names, inputs=None):
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier="GearDyn", instanceName="direct")
     s.instantiate()
     s.setupExperiment(startTime=0.0, stopTime=steps * step)
+    # An input series starts at its value at t = 0.
+    values = values | {name: float(np.interp(0.0, tt, vv)) for name, (tt, vv) in (inputs or {}).items()}
     for name, value in values.items():
         t = v[name].type
         if t == "Real":
@@ -128,6 +130,14 @@ def test_a_killed_run_resumes_without_losing_or_doubling_a_member(fmu_path, tmp_
     ('[record]\nsignals = {variables = ["mesh.in_contact"]}\n', "mesh.in_contact is Boolean: only Real signals"),
     ('[record]\nsa = "yes"\n', "record.sa = 'yes': allowed true, false or a list of seeds"),
     ('set = ["A", "C"]\n', "set = ['A', 'C']: allowed"),
+    ('[[members]]\n"seed" = 3\n', "seed: give the seeds as `seeds`, not in [[members]]"),
+    ('[[members]]\n"gear.grade" = 10\n[[members]]\n"pinion.grade" = 10\n', "are the same run"),
+    ('fixed = 3\n', "fixed: a table ([fixed]), not 3"),
+    ('seeds = 2\n[record]\nsa = [7]\n', "record.sa: seed 7 is not among the design's seeds"),
+    ('[record]\nsignals = {variables = ["mesh.force"], rate = 1e6}\n', "record.signals.rate = 1000000.0: allowed [1, 125000] Hz"),
+    ('[fixed]\n"sensor.sample_rate" = 1e6\n[record]\nsa = true\n', "recording needs a sample period of at least solver.step"),
+    ('[factors]\n"brake.torque" = [{name = "s", time = [0.0], value = [10.0]}, {name = "s", time = [0.0], value = [20.0]}]\n',
+     "brake.torque = s: two different time series share this name"),
 ])
 def test_a_bad_design_is_refused_at_once_with_no_output(fmu_path, tmp_path, text, problem):
     t0 = time.perf_counter()
@@ -246,7 +256,7 @@ def test_recorded_waveforms_and_signals_come_back_and_agree_with_the_online_indi
     ensemble.run(alone, tmp_path / "alone", fmu_path, log=lambda _: None)
     a = ensemble.open(tmp_path / "alone").members
     for name in ["sa.rms", "sa.kurtosis", "sa.fm4", "sa.contact_fraction"]:
-        assert np.allclose(a[name], m[name], rtol=1e-9, atol=0), name
+        assert np.array_equal(a[name], m[name]), name
     # The signal window against a direct fmpy run on the member's grid.
     member = design.members[5]
     r = direct(fmu_path, member["values"], member["step"], member["steps"], ["mesh.force"])
@@ -285,3 +295,22 @@ def test_the_readme_s_classifier_example_runs_and_scores(fmu_path, tmp_path):
     auc = float(re.search(r"ROC AUC (\S+)", r.stdout).group(1))
     # Better than chance on pairs it never saw.
     assert auc > 0.6, r.stdout
+
+
+def test_a_grown_design_renumbers_its_members_and_finds_each_one_s_waveform(fmu_path, tmp_path):
+    # Seeds are crossed innermost, so growing 2 -> 3 seeds shifts the numbers of the members
+    # already run; the dataset is numbered by the design last run, and .sa(member) finds the
+    # waveform of that member, not of the one that had its number before.
+    import geardyn.diagnostics as gd
+
+    small = 'seeds = 2\n[factors]\n"fault.diameter" = [0.0, 3e-3]\n[record]\nsettle_time = 0.1\nrevolutions = 2\nsa = true\n'
+    out = tmp_path / "ds"
+    ensemble.run(ensemble.Design(small, fmu_path), out, fmu_path, log=lambda _: None)
+    grown = ensemble.Design(small.replace("seeds = 2", "seeds = 3"), fmu_path)
+    ensemble.run(grown, out, fmu_path, log=lambda _: None)
+    ens = ensemble.open(out)
+    m = ens.members
+    assert list(m["member"]) == list(range(6)) and list(m["key"]) == [x["key"] for x in grown.members]
+    for _, row in m.iterrows():
+        k = gd.indicators(ens.sa(row["member"]), 49)["kurtosis"]
+        assert abs(k / row["sa.kurtosis"] - 1) < 1e-9, row["member"]

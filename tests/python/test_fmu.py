@@ -186,6 +186,52 @@ def test_fmu_state_round_trip_resumes_bit_exactly(md, unzipdir):
         x.freeInstance()
 
 
+def test_a_state_taken_while_averaging_restores_the_sensor_and_the_average_bit_exactly(md, unzipdir):
+    # As a master rolls back: get the state mid-average, step, set it, step again; and by value
+    # into another instance. The sensor's latest sample, the average and its indicators resume
+    # to the bit, and a revolution completes in the replayed interval.
+    names = ["sensor.time", "sensor.angle", "sensor.acceleration", "sa.rms", "sa.kurtosis", "sa.fm4", "sa.contact_fraction"]
+    vrs = [vr(md, n) for n in names]
+    rev = vr(md, "sa.revolutions")
+
+    def start(name):
+        s, _ = slave(md, unzipdir, name)
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr(md, "sa.settle_time"), vr(md, "fault.diameter")], [0.02, 3e-3])
+        s.exitInitializationMode()
+        return s
+
+    def steps(s, t, n, h=3e-5):  # 30 us: the sensor's instants fall inside the solver's steps
+        out, revs = [], []
+        for _ in range(n):
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            t += h
+            out.append(s.getReal(vrs))
+            revs.append(s.getInteger([rev])[0])
+        return np.array(out), revs, t
+
+    s = start("a")
+    _, revs, t = steps(s, 0.0, 6000)
+    assert revs[-1] >= 1
+    state = s.getFMUstate()
+    reference, revs, _ = steps(s, t, 3000)
+    assert revs[-1] > revs[0], "a revolution completes in the replayed interval"
+    s.setFMUstate(state)
+    again, _, _ = steps(s, t, 3000)
+    assert np.array_equal(reference, again)
+    data = s.serializeFMUstate(state)
+    other = start("b")
+    restored = other.deSerializeFMUstate(data)
+    other.setFMUstate(restored)
+    third, _, _ = steps(other, t, 3000)
+    assert np.array_equal(reference, third)
+    for x, st in ((s, state), (other, restored)):
+        x.freeFMUstate(st)
+        x.terminate()
+        x.freeInstance()
+
+
 def test_two_instances_in_one_process_do_not_interfere(md, unzipdir):
     alone_a, _ = run_steps(initialised(md, unzipdir, "alone_a", seed=1), md, 0.0, 400)
     alone_b, _ = run_steps(initialised(md, unzipdir, "alone_b", seed=2, fault=0.0), md, 0.0, 400)

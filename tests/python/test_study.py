@@ -118,7 +118,12 @@ def test_the_study_analyses_any_design_file(tmp_path, fmu_path):
     assert (out / "figure_sa.png").stat().st_size > 0
     from geardyn import ensemble
 
-    assert len(ensemble.open(out / "dataset").members) == 18
+    (dataset,) = out.glob("dataset-*")
+    assert len(ensemble.open(dataset).members) == 18
+    # Rerun with the design grown: its own dataset beside the first, no refusal.
+    design.write_text(design.read_text().replace("seeds = 3", "seeds = 4"))
+    ps.main(["--design", str(design), "--out", str(out)])
+    assert len(list(out.glob("dataset-*"))) == 2 and len((out / "runs.csv").read_text().splitlines()) == 1 + 4 * 2 * 3
 
 
 def test_bad_options_are_refused_before_any_cluster_starts(tmp_path, capsys):
