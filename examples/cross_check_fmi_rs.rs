@@ -92,14 +92,14 @@ fn run(case_dir: &Path, out: &Path) -> Result<usize, String> {
 
     let imp: Fmi2Import = import::from_path(file(".fmu")).map_err(|e| format!("fmi-rs cannot import {case}.fmu: {e}"))?;
     let table = <geardyn::fmu::GearDynFmu as geardyn::fmi_layer::CoSimulation>::table();
-    let vr_of = |name: &str| table.lookup(name).map(|i| table.vars[i].vr).ok_or(format!("{case}: no variable {name}"));
+    let vr_of = |name: &str| table.lookup(name).map(|i| table.vars()[i].vr).ok_or(format!("{case}: no variable {name}"));
     let out_vrs: Vec<u32> = reference.names.iter().map(|n| vr_of(n)).collect::<Result<_, _>>()?;
     let in_vrs: Vec<u32> = match &inputs {
         Some(s) => s.names.iter().map(|n| vr_of(n)).collect::<Result<_, _>>()?,
         None => vec![],
     };
     let integer: Vec<bool> =
-        reference.names.iter().map(|n| !matches!(table.vars[table.lookup(n).unwrap()].ty, geardyn::fmi_layer::VarType::Real)).collect();
+        reference.names.iter().map(|n| !matches!(table.vars()[table.lookup(n).unwrap()].ty, geardyn::fmi_layer::VarType::Real)).collect();
 
     let mut cs = imp.instantiate_cs("fmi-rs", false, false).map_err(|e| format!("instantiate: {e}"))?;
     let apply = |cs: &mut fmi::fmi2::instance::InstanceCS, time: f64| -> Result<(), String> {

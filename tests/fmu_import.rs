@@ -18,14 +18,14 @@ fn root() -> PathBuf {
 /// (vr of vibration.acceleration_y, mesh.force, gear.angle), from the checked-in XML via the table.
 fn vrs() -> [u32; 3] {
     let t = <geardyn::fmu::GearDynFmu as geardyn::fmi_layer::CoSimulation>::table();
-    ["vibration.acceleration_y", "mesh.force", "gear.angle"].map(|n| t.vars[t.index(n)].vr)
+    ["vibration.acceleration_y", "mesh.force", "gear.angle"].map(|n| t.vars()[t.index(n)].vr)
 }
 
 fn with_fmi_rs(fmu: &PathBuf) -> Vec<[f64; 3]> {
     let imp: Fmi2Import = import::from_path(fmu).expect("fmi-rs imports GearDyn.fmu");
     let mut cs = imp.instantiate_cs("fmi-rs", false, false).expect("instantiate");
     let t = <geardyn::fmu::GearDynFmu as geardyn::fmi_layer::CoSimulation>::table();
-    let vr = |n: &str| t.vars[t.index(n)].vr;
+    let vr = |n: &str| t.vars()[t.index(n)].vr;
     cs.setup_experiment(None, 0.0, None).unwrap();
     cs.enter_initialization_mode().unwrap();
     cs.set_integer(&[vr("seed")], &[3]).unwrap();

@@ -21,7 +21,7 @@ fn the_variable_page_in_docs_is_what_the_table_produces() {
         "docs/variables.md differs from the variable table: run `cargo run --release -p fmu-build -- --write-model-description`"
     );
     // Every variable has its row.
-    for v in table().vars {
+    for v in table().vars() {
         assert!(on_disk.contains(&format!("| `{}` |", v.name)), "{}", v.name);
     }
 }
@@ -38,7 +38,7 @@ fn checked_in_model_description_is_what_the_table_produces() {
 
 #[test]
 fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
-    let vars = table().vars;
+    let vars = table().vars();
     let names: HashSet<_> = vars.iter().map(|v| v.name).collect();
     let vrs: HashSet<_> = vars.iter().map(|v| v.vr).collect();
     assert_eq!(names.len(), vars.len());
@@ -136,7 +136,7 @@ fn a_bad_combination_is_reported_by_the_model_with_the_variable_name() {
 #[test]
 fn guid_follows_the_interface() {
     let info = GearDynFmu::info();
-    let vars = table().vars;
+    let vars = table().vars();
     let g = interface_guid(info, vars);
     assert_eq!(g, interface_guid(info, vars));
     assert!(fmu::model_description().contains(&format!("guid=\"{g}\"")));
@@ -159,7 +159,7 @@ fn guid_follows_the_interface() {
 #[test]
 fn every_real_has_an_si_unit_declared_in_unit_definitions() {
     let units: HashSet<_> = variables::UNITS.iter().map(|u| u.name).collect();
-    for v in table().vars {
+    for v in table().vars() {
         if let Some(u) = v.unit {
             assert!(units.contains(u), "{}: unit {u} not declared", v.name);
         }
@@ -212,7 +212,7 @@ fn start_value_files_are_read_as_set_calls_would_check_them() {
         &enum_items,
     )
     .unwrap();
-    let names: Vec<&str> = ok.iter().map(|(i, _)| table().vars[*i].name).collect();
+    let names: Vec<&str> = ok.iter().map(|(i, _)| table().vars()[*i].name).collect();
     assert_eq!(names, ["fault.diameter", "mesh.contact_model", "mesh.corner_contact", "seed"]);
     assert_eq!(ok[0].1, Value::Real(0.003));
     assert_eq!(ok[2].1, Value::Boolean(false));

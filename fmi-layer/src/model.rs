@@ -117,5 +117,5 @@ pub fn enum_items<M: CoSimulation>(type_name: &str) -> Option<Vec<i32>> {
 
 /// The interface GUID (see `table::interface_guid`).
 pub fn guid<M: CoSimulation>() -> String {
-    crate::table::interface_guid(M::info(), M::table().vars)
+    crate::table::interface_guid(M::info(), M::table().vars())
 }

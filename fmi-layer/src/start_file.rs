@@ -46,7 +46,7 @@ pub fn parse(table: &VariableTable, text: &str, enum_items: &dyn Fn(&str) -> Opt
         let (name, value) = line.split_once('=').ok_or_else(|| at(format!("expected `name = value`, found {line:?}")))?;
         let (name, value) = (name.trim(), value.trim());
         let i = table.lookup(name).ok_or_else(|| at(format!("no variable named {name:?}")))?;
-        let v: &Variable = &table.vars[i];
+        let v: &Variable = &table.vars()[i];
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             return Err(at(format!("{name} is not a parameter or an input")));
         }

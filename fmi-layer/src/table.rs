@@ -180,38 +180,67 @@ pub enum Value {
     String(String),
 }
 
-/// The table with its lookups.
+/// The table with its lookups. Its rows are borrowed from the table (`vars()`), never handed out
+/// as `'static`: a table built at run time frees them when it is dropped (at unload), and a
+/// borrow cannot outlive that.
+///
+/// ```compile_fail
+/// use fmi_layer::{Causality, Variable, VariableTable};
+/// let table = VariableTable::owning(vec![Variable::real("x", 1, Causality::Output, 0.0, "", "x")]);
+/// let rows: &'static [Variable] = table.vars(); // the rows would outlive the table
+/// drop(table);
+/// println!("{}", rows[0].name);
+/// ```
 pub struct VariableTable {
-    pub vars: &'static [Variable],
+    rows: Rows,
     by_vr: HashMap<u32, usize>,
     by_name: HashMap<&'static str, usize>,
-    /// Rows this table owns (built at run time): freed when the table is dropped at unload.
-    owned: Option<*mut [Variable]>,
 }
 
-// SAFETY: `owned` only records the allocation behind `vars` for Drop; the rows are never
-// mutated through it, so sharing the table across threads is as safe as sharing `vars`.
-unsafe impl Send for VariableTable {}
-unsafe impl Sync for VariableTable {}
+/// Rows a model wrote as a constant, or rows built at run time that the table owns.
+enum Rows {
+    Static(&'static [Variable]),
+    Owned(Box<[Variable]>),
+}
 
 impl VariableTable {
     pub fn new(vars: &'static [Variable]) -> Self {
-        let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
-        let by_name = vars.iter().enumerate().map(|(i, v)| (v.name, i)).collect();
-        VariableTable { vars, by_vr, by_name, owned: None }
+        Self::from_rows(Rows::Static(vars))
     }
 
     /// A table of rows built at run time; they live as long as the table (a `Global`, freed at
     /// unload).
     pub fn owning(rows: Vec<Variable>) -> Self {
-        let raw = Box::into_raw(rows.into_boxed_slice());
-        // SAFETY: the rows stay allocated until Drop, and the table lives in a Global that is
-        // freed only when the library unloads, after which nothing uses `vars`.
-        // SAFETY: `raw` came from Box::into_raw just above and is freed only by Drop.
-        let mut t = Self::new(unsafe { &*raw });
-        t.owned = Some(raw);
-        t
+        Self::from_rows(Rows::Owned(rows.into_boxed_slice()))
     }
+
+    fn from_rows(rows: Rows) -> Self {
+        let vars: &[Variable] = match &rows {
+            Rows::Static(v) => v,
+            Rows::Owned(v) => v,
+        };
+        let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
+        let by_name = vars.iter().enumerate().map(|(i, v)| (v.name, i)).collect();
+        VariableTable { rows, by_vr, by_name }
+    }
+
+    /// The rows, in the model's order, for as long as the table (the misuse above, with the
+    /// borrow kept within the table's life, compiles):
+    ///
+    /// ```
+    /// use fmi_layer::{Causality, Variable, VariableTable};
+    /// let table = VariableTable::owning(vec![Variable::real("x", 1, Causality::Output, 0.0, "", "x")]);
+    /// let rows: &[Variable] = table.vars();
+    /// assert_eq!(rows[0].name, "x");
+    /// drop(table);
+    /// ```
+    pub fn vars(&self) -> &[Variable] {
+        match &self.rows {
+            Rows::Static(v) => v,
+            Rows::Owned(v) => v,
+        }
+    }
+
     pub fn index_of_vr(&self, vr: u32) -> Option<usize> {
         // (lookups by value reference)
         self.by_vr.get(&vr).copied()
@@ -226,7 +255,7 @@ impl VariableTable {
     }
     pub fn start_values(&self) -> Values {
         Values(
-            self.vars
+            self.vars()
                 .iter()
                 .map(|v| match (v.ty, v.start) {
                     (_, Start::Real(x)) => Value::Real(x),
@@ -240,15 +269,6 @@ impl VariableTable {
                 })
                 .collect(),
         )
-    }
-}
-
-impl Drop for VariableTable {
-    fn drop(&mut self) {
-        if let Some(raw) = self.owned.take() {
-            // SAFETY: the allocation from `owning`, freed once; the table and so `vars` go with it.
-            drop(unsafe { Box::from_raw(raw) });
-        }
     }
 }
 

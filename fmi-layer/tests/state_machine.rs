@@ -181,7 +181,7 @@ fn a_state_restores_exactly_and_bytes_of_another_model_or_interface_are_refused(
     assert!(imp::deserialize::<Counter>(&long).err().unwrap().contains("after its end"));
     assert!(imp::deserialize::<Counter>(&bytes[..bytes.len() - 3]).is_err());
     // A state the model refuses (non-finite) changes nothing.
-    assert!(<Counter as CoSimulation>::table().vars.len() == 4);
+    assert!(<Counter as CoSimulation>::table().vars().len() == 4);
     free::<Counter>(c);
 }
 

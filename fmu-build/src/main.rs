@@ -227,7 +227,7 @@ fn case_fmu(out: &Path, start_values: &Path, resource_files: &[PathBuf]) -> Resu
     let text = std::fs::read_to_string(start_values).map_err(|e| format!("{}: {e}", start_values.display()))?;
     let table = GearDynFmu::table();
     let parsed = start_file::parse(table, &text, &|t| geardyn::fmi_layer::enum_items::<GearDynFmu>(t))?;
-    let pairs: Vec<(&str, geardyn::fmi_layer::Value)> = parsed.into_iter().map(|(i, v)| (table.vars[i].name, v)).collect();
+    let pairs: Vec<(&str, geardyn::fmi_layer::Value)> = parsed.into_iter().map(|(i, v)| (table.vars()[i].name, v)).collect();
     let xml = geardyn::fmi_layer::fmi2::model_description_with::<GearDynFmu>(&pairs)?;
     // The very binary of GearDyn.fmu, so every case runs the code the main FMU ships.
     let main = target_dir().join("fmu").join("GearDyn.fmu");

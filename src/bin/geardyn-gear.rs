@@ -39,7 +39,7 @@ fn parameters(args: &[String]) -> Result<(Parameters, Inputs), String> {
         } else if let Some((name, value)) = a.split_once('=') {
             let (name, value) = (name.trim(), value.trim());
             // An enumeration may be given by its item's name.
-            let item = table.lookup(name).and_then(|i| match table.vars[i].ty {
+            let item = table.lookup(name).and_then(|i| match table.vars()[i].ty {
                 VarType::Enumeration(t) => {
                     GearDynFmu::info().enum_types.iter().find(|e| e.name == t)?.items.iter().find(|it| it.0 == value)
                 }

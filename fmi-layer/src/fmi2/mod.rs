@@ -13,7 +13,7 @@ use crate::table::{Start, Value, Variable};
 
 /// modelDescription.xml of a model.
 pub fn model_description<M: CoSimulation>() -> String {
-    xml::model_description(M::info(), M::table().vars)
+    xml::model_description(M::info(), M::table().vars())
 }
 
 /// modelDescription.xml with other start values for some parameters and inputs (a case FMU of a
@@ -22,7 +22,7 @@ pub fn model_description_with<M: CoSimulation>(overrides: &[(&str, Value)]) -> R
     let table = M::table();
     let text = crate::start_file::render(overrides);
     let parsed = crate::start_file::parse(table, &text, &|t| crate::enum_items::<M>(t))?;
-    let mut vars: Vec<Variable> = table.vars.to_vec();
+    let mut vars: Vec<Variable> = table.vars().to_vec();
     for (i, v) in parsed {
         vars[i].start = match v {
             Value::Real(x) => Start::Real(x),

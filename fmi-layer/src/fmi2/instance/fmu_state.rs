@@ -136,10 +136,10 @@ pub unsafe fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, Str
 /// against themselves, before anything is restored.
 fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String> {
     let table = M::table();
-    if saved.values.0.len() != table.vars.len() {
-        return Err(format!("the state holds {} values, the FMU has {} variables", saved.values.0.len(), table.vars.len()));
+    if saved.values.0.len() != table.vars().len() {
+        return Err(format!("the state holds {} values, the FMU has {} variables", saved.values.0.len(), table.vars().len()));
     }
-    for (v, x) in table.vars.iter().zip(&saved.values.0) {
+    for (v, x) in table.vars().iter().zip(&saved.values.0) {
         let num = match (v.ty, x) {
             (VarType::Real, Value::Real(r)) => Some(*r),
             (VarType::Integer | VarType::Enumeration(_), Value::Integer(i)) => Some(*i as f64),

@@ -77,7 +77,7 @@ pub struct Saved<S> {
 /// Parameters and inputs: everything the model's static start depends on.
 fn settable_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
     M::table()
-        .vars
+        .vars()
         .iter()
         .zip(&values.0)
         .filter(|(v, _)| matches!(v.causality, Causality::Parameter | Causality::Input))
@@ -86,7 +86,7 @@ fn settable_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
 }
 
 fn parameter_values<M: CoSimulation>(values: &Values) -> Vec<Value> {
-    M::table().vars.iter().zip(&values.0).filter(|(v, _)| v.causality == Causality::Parameter).map(|(_, x)| x.clone()).collect()
+    M::table().vars().iter().zip(&values.0).filter(|(v, _)| v.causality == Causality::Parameter).map(|(_, x)| x.clone()).collect()
 }
 
 impl<M: CoSimulation> Instance<M> {

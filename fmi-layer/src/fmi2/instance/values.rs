@@ -16,7 +16,7 @@ fn lookup<M: CoSimulation>(inst: &Instance<M>, func: &str, vr: u32, want: &[VarT
     let Some(i) = table.index_of_vr(vr) else {
         return Err(inst.error(&format!("{func}: unknown value reference {vr}")));
     };
-    let v = &table.vars[i];
+    let v = &table.vars()[i];
     let ok = want.iter().any(|w| match (w, v.ty) {
         (VarType::Enumeration(_), VarType::Enumeration(_)) => true,
         (a, b) => *a == b,
@@ -32,7 +32,7 @@ fn get_values<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], 
     // Before the end of initialisation, outputs and calculated parameters come from a model built
     // on the current parameters.
     if inst.state == State::InitializationMode
-        && idx.iter().any(|&i| matches!(M::table().vars[i].causality, Causality::Output | Causality::CalculatedParameter))
+        && idx.iter().any(|&i| matches!(M::table().vars()[i].causality, Causality::Output | Causality::CalculatedParameter))
     {
         if let Err(e) = inst.ensure_model() {
             return Err(inst.error(&format!("{func}: {e}")));
@@ -150,7 +150,7 @@ fn set_values<M: CoSimulation>(
             Ok(i) => i,
             Err(s) => return s,
         };
-        let v = &M::table().vars[i];
+        let v = &M::table().vars()[i];
         if let Err(s) = check_settable(inst, func, v) {
             return s;
         }
