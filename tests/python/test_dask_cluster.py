@@ -88,3 +88,8 @@ def test_an_ensemble_on_that_cluster_equals_a_local_run(cluster, tmp_path):
     cols = [c for c in ensemble.open(far).members.columns if c != "wall_time"]
     a, b = ensemble.open(far).members[cols], ensemble.open(near).members[cols]
     assert len(a) == 24 and a.equals(b)
+    # And the waveforms recorded on the cluster's workers, bit for bit.
+    recorded = a[a["seed"] == 0]["member"]
+    assert len(recorded) == 8
+    for m in recorded:
+        assert (ensemble.open(far).sa(m) == ensemble.open(near).sa(m)).all()

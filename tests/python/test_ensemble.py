@@ -14,10 +14,10 @@ from conftest import ROOT
 from geardyn import ensemble
 
 
-def direct(fmu, values, step, steps, names, inputs=None):
+def direct(fmu, values, step, steps, names, inputs=None, series=False):
     """Through fmpy's FMU2Slave: the run of `steps` communication steps of `step` s, with inputs
-    {name: (times, values)} interpolated by numpy at each step's start. Returns every output
-    after every step, as {name: list}."""
+    {name: (times, values)} interpolated by numpy at each step's start. Returns each output
+    after every step (with `series`) or after the last, as {name: list}."""
     import numpy as np
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
@@ -44,8 +44,9 @@ def direct(fmu, values, step, steps, names, inputs=None):
         for name, (tt, vv) in (inputs or {}).items():
             s.setReal([v[name].valueReference], [float(np.interp(k * step, tt, vv))])
         s.doStep(k * step, step)
-        for n in names:
-            out[n].append((s.getReal if v[n].type == "Real" else s.getInteger)([v[n].valueReference])[0])
+        if series or k == steps - 1:
+            for n in names:
+                out[n].append((s.getReal if v[n].type == "Real" else s.getInteger)([v[n].valueReference])[0])
     s.terminate()
     s.freeInstance()
     return out
@@ -259,7 +260,7 @@ def test_recorded_waveforms_and_signals_come_back_and_agree_with_the_online_indi
         assert np.array_equal(a[name], m[name]), name
     # The signal window against a direct fmpy run on the member's grid.
     member = design.members[5]
-    r = direct(fmu_path, member["values"], member["step"], member["steps"], ["mesh.force"])
+    r = direct(fmu_path, member["values"], member["step"], member["steps"], ["mesh.force"], series=True)
     t = (np.arange(member["steps"]) + 1) * member["step"]
     w = ens.signals(5)
     assert np.array_equal(np.interp(w["time"], t, r["mesh.force"]), w["mesh.force"])

@@ -96,8 +96,11 @@ def test_crafted_states_are_refused_before_anything_is_stepped(md, unzipdir):
     s.freeInstance()
 
 
-def _mutation_worker(fmu, seed, n, queue):
-    """Mutated serialized states: each is refused, or restores and steps promptly to finite outputs."""
+def _mutation_worker(fmu, seed, n, queue, mid_average=False):
+    """Mutated serialized states: each is refused, or restores and steps promptly to finite outputs.
+    With `mid_average`, the state is taken once the online average holds whole revolutions, and
+    every 8-byte word of it in turn is set to 1e300 (a crafted average whose moments overflow
+    passed every check up to 0.4.0 and gave NaN sa.kurtosis with fmi2OK)."""
     import math
 
     from fmpy import extract as ex
@@ -108,8 +111,13 @@ def _mutation_worker(fmu, seed, n, queue):
     s.instantiate(callbacks=callbacks(Log()))
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
+    t0, h = 0.0, 1e-3
+    if mid_average:
+        s.setReal([next(v.valueReference for v in md.modelVariables if v.name == "sa.settle_time")], [0.01])
     s.exitInitializationMode()
-    s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
+    for _ in range(200 if mid_average else 1):
+        s.doStep(currentCommunicationPoint=t0, communicationStepSize=h)
+        t0 += h
     st = s.getFMUstate()
     data = bytearray(s.serializeFMUstate(st))
     s.freeFMUstate(st)
@@ -119,11 +127,14 @@ def _mutation_worker(fmu, seed, n, queue):
     # A sweep first: -1e270 at every offset of the state's head (the values and the modal state;
     # a modal displacement of -1e270 once sent the online average into an endless loop), then
     # random mutations over the whole state.
-    sweep = [("sweep", at) for at in range(min(len(data) - 8, 3000))]
+    sweep = ([("word", at) for at in range(0, len(data) - 8, 8)] if mid_average
+             else [("sweep", at) for at in range(min(len(data) - 8, 3000))])
     for kind, at in sweep + [("random", None)] * n:
         m = bytearray(data)
         if kind == "sweep":
             m[at:at + 8] = struct.pack("<d", -1e270)
+        elif kind == "word":
+            m[at:at + 8] = struct.pack("<d", 1e300)
         else:
             at = rng.randrange(len(m) - 8)
             k = rng.randrange(3)
@@ -145,7 +156,8 @@ def _mutation_worker(fmu, seed, n, queue):
             s.freeFMUstate(restored)
             continue
         try:
-            s.doStep(currentCommunicationPoint=0.001, communicationStepSize=1e-3)
+            # Long enough for a revolution to complete in a mid-average state (0.1 s: 1.4 of them).
+            s.doStep(currentCommunicationPoint=t0, communicationStepSize=0.1 if mid_average else h)
             counts["stepped"] += 1
             if not all(math.isfinite(v) for v in s.getReal(outs)):
                 counts["nonfinite_ok"] += 1
@@ -158,10 +170,11 @@ def _mutation_worker(fmu, seed, n, queue):
     queue.put(counts)
 
 
-def test_mutated_states_never_hang_and_never_give_non_finite_outputs_with_ok(fmu_path):
+@pytest.mark.parametrize("mid_average", [False, True], ids=["start", "mid-average"])
+def test_mutated_states_never_hang_and_never_give_non_finite_outputs_with_ok(fmu_path, mid_average):
     ctx = mp.get_context("spawn")
     q = ctx.Queue()
-    p = ctx.Process(target=_mutation_worker, args=(fmu_path, 1, 400, q))
+    p = ctx.Process(target=_mutation_worker, args=(fmu_path, 1, 400, q, mid_average))
     p.start()
     watchdog = float(os.environ.get("GEARDYN_WATCHDOG", "240"))  # s; the run takes about 1 s
     p.join(timeout=watchdog)
@@ -172,7 +185,7 @@ def test_mutated_states_never_hang_and_never_give_non_finite_outputs_with_ok(fmu
     counts = q.get(timeout=5)
     print(counts)
     counts_total = counts["total"]
-    assert counts_total > 3000
+    assert counts_total > 2000
     assert counts["nonfinite_ok"] == 0, counts
     assert counts["refused"] > 0 and sum(v for k, v in counts.items() if k not in ("nonfinite_ok", "total")) == counts_total, counts
 
