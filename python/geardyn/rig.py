@@ -10,6 +10,8 @@ Two existing engines run it:
 Both return the system outputs of the SSD (drive.*, gearbox.*, load.*) at the end of each
 communication step, so that their results line up sample for sample.
 """
+import contextlib
+import io
 import math
 import pathlib
 import shutil
@@ -78,20 +80,52 @@ def variant(out_dir, name, gearbox=None):
     return path
 
 
+#: What the container exposes beside the SSD's system outputs, making the rig a reusable block:
+#: (container name, embedded FMU, its variable). fmucontainer keeps each variable's causality, so
+#: the brake's set-point is an input and the rest are parameters, set before initialisation.
+#: They are added to the container only: the SSD has no system inputs, because fmpy's SSP master
+#: would start them at 0 and pass them on a step late.
+EXPOSED = [
+    ("load.torque_setpoint", "Brake.fmu", "torque_setpoint"),
+    ("drive.speed_setpoint", "Motor.fmu", "speed_setpoint"),
+    ("gearbox.pinion.grade", "GearDyn_rig.fmu", "pinion.grade"),
+    ("gearbox.gear.grade", "GearDyn_rig.fmu", "gear.grade"),
+    ("gearbox.fault.diameter", "GearDyn_rig.fmu", "fault.diameter"),
+    ("gearbox.seed", "GearDyn_rig.fmu", "seed"),
+    ("gearbox.mesh.contact_model", "GearDyn_rig.fmu", "mesh.contact_model"),
+]
+
+
+def _fmucontainer(description, step, out_dir, *extra):
+    tool = pathlib.Path(sys.executable).with_name("fmucontainer")
+    proc = subprocess.run([str(tool), "-container", f"{description}:{step!r}", "-fmu-directory", str(out_dir), *extra],
+                          capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"fmucontainer failed:\n{proc.stdout}\n{proc.stderr}")
+
+
 def container(ssp, step, out_dir):
     """The rig of `ssp` as one FMI 2.0 container FMU whose embedded FMUs exchange values every
-    `step` seconds (fmucontainer from fmu_manipulation_toolbox, which reads the SSP)."""
+    `step` seconds (fmucontainer from fmu_manipulation_toolbox). fmucontainer reads the SSP and
+    dumps it as its JSON description, to which EXPOSED is added; the container is built from that."""
+    import json
+
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     name = f"{pathlib.Path(ssp).stem}_{step:g}".replace(".", "p").replace("-", "m")
-    local = out_dir / f"{name}.ssp"
+    local = out_dir / f"{name}-ssp.ssp"
     shutil.copy(ssp, local)
-    tool = pathlib.Path(sys.executable).with_name("fmucontainer")
-    proc = subprocess.run([str(tool), "-container", f"{local.name}:{step!r}", "-fmu-directory", str(out_dir)],
-                          capture_output=True, text=True)
+    _fmucontainer(local.name, step, out_dir, "-dump-json")
+    description = json.loads((out_dir / f"{name}-ssp-dump.json").read_text())
+    where = {pathlib.Path(f).name: f for f in description["fmu"]}
+    description["name"] = f"{name}.fmu"
+    description["input"] = [[exposed, where[f], var] for exposed, f, var in EXPOSED]
+    block = out_dir / f"{name}.json"
+    block.write_text(json.dumps(description, indent=1))
+    _fmucontainer(block.name, step, out_dir)
     fmu = out_dir / f"{name}.fmu"
-    if proc.returncode != 0 or not fmu.is_file():
-        raise RuntimeError(f"fmucontainer failed:\n{proc.stdout}\n{proc.stderr}")
+    if not fmu.is_file():
+        raise RuntimeError(f"fmucontainer wrote no {fmu}")
     return fmu
 
 
@@ -106,11 +140,45 @@ def run_ssp(ssp, stop, step):
     return out
 
 
-def run_container(fmu, stop, step):
-    """The container FMU through fmpy's simulate_fmu; the outputs at the end of each step."""
+class _WithoutSolverConfigure(io.TextIOBase):
+    """stdout without the container runtime's `[ERROR] Solver configure....`: the runtime
+    (fmu_manipulation_toolbox 2.0, container/solver.c) logs it at error level on every
+    instantiation, a leftover trace that no option switches off; instantiation and the run
+    succeed. fmpy's logger prints it with Python's print, so it is filtered here, line by line,
+    and everything else (the runtime's two start-up notes among it) passes. A logger of our own
+    would not do: fmpy points its process-wide logger proxy at a run's callbacks, which die with
+    the run, and a later FMU's message would then call freed memory."""
+
+    def __init__(self, out):
+        self.out, self.pending = out, ""
+
+    def write(self, text):
+        lines = (self.pending + text).split("\n")
+        self.pending = lines.pop()
+        for line in lines:
+            if not line.startswith("[ERROR] Solver configure"):
+                self.out.write(line + "\n")
+        return len(text)
+
+    def flush(self):
+        if self.pending and not self.pending.startswith("[ERROR] Solver configure"):
+            self.out.write(self.pending)
+        self.pending = ""
+        self.out.flush()
+
+
+def run_container(fmu, stop, step, input=None, start_values=None):  # noqa: A002 - fmpy's name
+    """The container FMU through fmpy's simulate_fmu; the outputs at the end of each step.
+    `input`: a structured array (time and container inputs, e.g. `load.torque_setpoint`), as
+    fmpy takes it; `start_values`: the container's parameters (`drive.speed_setpoint`,
+    `gearbox.gear.grade`, ...)."""
     from fmpy import simulate_fmu
 
-    r = simulate_fmu(str(fmu), stop_time=stop, step_size=step, output_interval=step)
+    quiet = _WithoutSolverConfigure(sys.stdout)
+    with contextlib.redirect_stdout(quiet):
+        r = simulate_fmu(str(fmu), stop_time=stop, step_size=step, output_interval=step, input=input,
+                         start_values=start_values or {})
+    quiet.flush()
     keep = r["time"] > 0.5 * step  # the row at t = 0 (before any step) has no SSP counterpart
     return {n: np.asarray(r[n][keep]) for n in r.dtype.names}
 

@@ -74,7 +74,8 @@ def test_a_design_on_own_gears_gives_every_member_labelled_and_equal_to_a_direct
     # Each member equals a direct run through fmpy's own FMU2Slave with the same values and the
     # same communication steps, bit for bit (a grid other by an ulp would move the last bits).
     for member in design.members[::5]:
-        assert member["steps"] * member["step"] >= member["stop"] and member["step"] / 8e-6 == round(member["step"] / 8e-6)
+        ratio = member["step"] / 8e-6  # whole solver steps (to the ulps of the division)
+        assert member["steps"] * member["step"] >= member["stop"] and abs(ratio - round(ratio)) < 1e-9, ratio
         r = direct(fmu_path, member["values"], member["step"], member["steps"], ["sa.kurtosis", "sa.rms", "sa.fm4", "sa.revolutions"])
         row = m[m["member"] == member["member"]].iloc[0]
         assert (r["sa.kurtosis"][-1], r["sa.rms"][-1], r["sa.fm4"][-1]) == (row["sa.kurtosis"], row["sa.rms"], row["sa.fm4"])

@@ -116,3 +116,36 @@ def test_the_rig_study_command_writes_its_figure_and_table(tmp_path):
     assert len(rows) == 4, text
     for row in rows:
         assert row.split("|")[3].strip() in ("40.000", "39.999", "40.001"), row  # settled speed, rps
+
+
+def test_the_container_follows_a_brake_torque_profile_from_a_csv(tmp_path):
+    # The rig as a reusable block: a load profile read from a CSV drives the container's input
+    # load.torque_setpoint. A step from 10 to 20 N m raises the settled mean motor torque by
+    # 10 x 17/49 N m (the gear ratio), within 1 %.
+    from fmpy.util import read_csv
+
+    t_step = rig.SETTLE + 0.8
+    stop = t_step + 1.6
+    profile = tmp_path / "load.csv"
+    profile.write_text(f"time,load.torque_setpoint\n0,10\n{t_step},10\n{t_step},20\n{stop},20\n")
+    box = rig.container(rig.SSP, STEP, tmp_path)
+    r = rig.run_container(box, stop, STEP, input=read_csv(str(profile)))
+    t, torque = r["time"], r["gearbox.motor_torque"]
+    before = np.mean(torque[(t >= rig.SETTLE) & (t < t_step)])
+    after = np.mean(torque[t >= t_step + 0.6])
+    expected = 10.0 * TEETH[0] / TEETH[1]
+    assert abs((after - before) - expected) < 0.01 * expected, (before, after)
+    assert abs(np.mean(r["load.torque"][t >= t_step + 0.6]) - 20.0) < 0.2
+
+
+def test_the_container_s_parameters_reach_the_embedded_fmus(tmp_path):
+    # drive.speed_setpoint reaches Motor.fmu (the rig settles at 30 rps instead of 40), and the
+    # gearbox's fault and seed reach GearDyn (its SA differs from the default run's).
+    box = rig.container(rig.SSP, STEP, tmp_path)
+    stop = rig.SETTLE + 0.4
+    base = rig.run_container(box, stop, STEP)
+    other = rig.run_container(box, stop, STEP, start_values={"drive.speed_setpoint": 2 * math.pi * 30, "gearbox.seed": 7,
+                                                             "gearbox.fault.diameter": 3e-3})
+    w = other["time"] >= rig.SETTLE
+    assert abs(np.mean(other["drive.speed"][w]) - 2 * math.pi * 30) < 0.005 * 2 * math.pi * 30
+    assert not np.array_equal(base["gearbox.acceleration_y"], other["gearbox.acceleration_y"])

@@ -1,6 +1,7 @@
 //! Brake.fmu: the rig's loading machine (a torque-controlled generator behind the torque-meter
 //! coupling) as an FMI 2.0 Co-Simulation FMU on the generic layer. Input: the speed of the
-//! gearbox's output flange; output: the torque the brake applies to it. The physics is in
+//! gearbox's output flange, and the torque set-point (a controller or a load profile drives it);
+//! output: the torque the brake applies to it. The physics is in
 //! `loading_machine`; this file is the variable table and the adapter.
 
 pub mod loading_machine;
@@ -39,6 +40,7 @@ pub static INFO: ModelInfo = ModelInfo {
 };
 
 type Setter = fn(&mut BrakeParameters, f64);
+/// The set-point is an input, read at the start of every step; its start value is the first.
 const PARAMS: &[(&str, Setter)] = &[
     ("torque_setpoint", |p, x| p.torque_setpoint = x),
     ("time_constant", |p, x| p.time_constant = x),
@@ -54,7 +56,8 @@ fn rows() -> Vec<Variable> {
         Variable::real("speed", 1, Input, 0.0, "rad/s", "speed of the gearbox's output flange (GearDyn brake.speed)")
             .display("rpm")
             .range(-1e4, 1e4),
-        Variable::real("torque_setpoint", 10, Par, d.torque_setpoint, "N.m", "load torque the controller holds").range(-1e4, 1e4),
+        Variable::real("torque_setpoint", 10, Input, d.torque_setpoint, "N.m", "load torque the controller holds (held over a step)")
+            .range(-1e4, 1e4),
         Variable::real("time_constant", 11, Par, d.time_constant, "s", "time constant of the first-order torque controller")
             .display("ms")
             .range(1e-5, 100.0),
@@ -113,7 +116,9 @@ impl CoSimulation for BrakeFmu {
         }
     }
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), ModelError> {
-        self.speed = values.real(Self::table().index("speed"));
+        let t = Self::table();
+        self.speed = values.real(t.index("speed"));
+        self.brake.p.torque_setpoint = values.real(t.index("torque_setpoint"));
         self.brake.step(h, self.speed);
         let s = &self.brake.state;
         if ![s.twist, s.rotor_speed, s.torque].iter().all(|x| x.is_finite()) {
@@ -148,7 +153,8 @@ pub fn documentation() -> String {
     fmi_layer::documentation::<BrakeFmu>(
         "<p>The loading machine of GearDyn's test rig, run as a generator: its air-gap torque follows the set-point \
          through a first-order controller; its rotor hangs on the torque-meter coupling. Connect GearDyn's \
-         <code>brake.speed</code> to <code>speed</code> and <code>torque</code> to GearDyn's <code>brake.torque</code>.</p>",
+         <code>brake.speed</code> to <code>speed</code> and <code>torque</code> to GearDyn's <code>brake.torque</code>; \
+         drive <code>torque_setpoint</code> with the load profile.</p>",
     )
 }
 
