@@ -46,19 +46,17 @@ def synchronous_average(angle, values, points=1024, start_angle=None):
 SENSOR_OUTPUTS = ["sensor.time", "sensor.angle", "sensor.acceleration"]
 
 
-def sensor_samples(time, angle, value, rate=None):
+def sensor_samples(time, angle, value, rate=25_000.0):
     """The sensor's samples from the outputs `sensor.time`, `sensor.angle`, `sensor.acceleration`
     read at a master's output points: each sample once, in order. The outputs hold the latest
     sample, so reading faster than the sensor repeats it; reading slower loses samples, which is
-    refused (the average would no longer be the FMU's). `rate` is the FMU's sensor.sample_rate;
-    without it, the shortest period between the samples read (which a gap cannot shorten).
-    Returns (time, angle, value) arrays."""
+    refused (the average would no longer be the FMU's). `rate` is the FMU's sensor.sample_rate
+    (default 25 kHz, its default): it cannot be inferred from the samples read, since reading
+    every other sample looks like a sensor at half the rate. Returns (time, angle, value) arrays."""
     time, angle, value = (np.asarray(x, dtype=float) for x in (time, angle, value))
     keep = time > 0
     keep[1:] &= time[1:] != time[:-1]
     time, angle, value = time[keep], angle[keep], value[keep]
-    if rate is None:
-        rate = 1.0 / np.min(np.diff(time)) if len(time) > 1 else 1.0
     gaps = np.diff(np.rint(time * rate))
     if len(gaps) and gaps.max() > 1:
         raise ValueError(f"sensor samples are missing: {int(np.sum(gaps - 1))} of {int(np.sum(gaps)) + 1} were not read; "
@@ -66,7 +64,7 @@ def sensor_samples(time, angle, value, rate=None):
     return time, angle, value
 
 
-def sensor_average(time, angle, value, points=1024, settle_time=0.3, rate=None):
+def sensor_average(time, angle, value, points=1024, settle_time=0.3, rate=25_000.0):
     """The FMU's online synchronous average of its sensor's samples (docs/model.md §9): from the
     first whole revolution starting at the first sample at or after the settling time. Takes the
     outputs as read (see sensor_samples). Returns (average, revolutions), or (None, 0)."""

@@ -342,16 +342,16 @@ class Design:
         sensor = 1.0 / rate if rate > 0 else solver
         periods = []
         if record_sa or (self.signals and self.sa is not False):
-            periods.append(sensor)
+            if sensor < solver * (1 - 1e-9) and problems is not None:
+                problems.append(f"sensor.sample_rate = {rate}: recording the SA needs a sample period of at least solver.step = {solver} s")
+            periods.append(max(sensor, solver))
         elif self.signals:
             periods.append(solver * max(1, round(1.0 / self.signals["rate"] / solver)))
         if any(isinstance(v, dict) for v in values.values()):
-            periods.append(self.input_step)
+            periods.append(max(self.input_step, solver))
         if periods:
             step = min(periods)
             m = step / solver
-            if m < 1 - 1e-9 and problems is not None:
-                problems.append(f"sensor.sample_rate = {rate}: recording needs a sample period of at least solver.step = {solver} s")
             if abs(m - round(m)) > 1e-9:
                 step = solver * max(1, math.floor(m))
         else:

@@ -14,6 +14,7 @@ import contextlib
 import io
 import math
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -112,14 +113,19 @@ def container(ssp, step, out_dir):
 
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    name = f"{pathlib.Path(ssp).stem}_{step:g}".replace(".", "p").replace("-", "m")
+    # The container's name is its model identifier: a C identifier.
+    name = re.sub(r"\W", "_", f"{pathlib.Path(ssp).stem}_{step:g}".replace(".", "p").replace("-", "m"))
     local = out_dir / f"{name}-ssp.ssp"
     shutil.copy(ssp, local)
     _fmucontainer(local.name, step, out_dir, "-dump-json")
     description = json.loads((out_dir / f"{name}-ssp-dump.json").read_text())
     where = {pathlib.Path(f).name: f for f in description["fmu"]}
+    missing = sorted({f for _, f, _ in EXPOSED} - set(where))
+    if missing:
+        raise RuntimeError(f"{ssp}: no {', '.join(missing)} among its components ({', '.join(sorted(where))}): the rig's block "
+                           "exposes their variables")
     description["name"] = f"{name}.fmu"
-    description["input"] = [[exposed, where[f], var] for exposed, f, var in EXPOSED]
+    description["input"] = description.get("input", []) + [[exposed, where[f], var] for exposed, f, var in EXPOSED]
     block = out_dir / f"{name}.json"
     block.write_text(json.dumps(description, indent=1))
     _fmucontainer(block.name, step, out_dir)
@@ -175,10 +181,12 @@ def run_container(fmu, stop, step, input=None, start_values=None):  # noqa: A002
     from fmpy import simulate_fmu
 
     quiet = _WithoutSolverConfigure(sys.stdout)
-    with contextlib.redirect_stdout(quiet):
-        r = simulate_fmu(str(fmu), stop_time=stop, step_size=step, output_interval=step, input=input,
-                         start_values=start_values or {})
-    quiet.flush()
+    try:
+        with contextlib.redirect_stdout(quiet):  # process-wide: one run at a time per process
+            r = simulate_fmu(str(fmu), stop_time=stop, step_size=step, output_interval=step, input=input,
+                             start_values=start_values or {})
+    finally:
+        quiet.flush()
     keep = r["time"] > 0.5 * step  # the row at t = 0 (before any step) has no SSP counterpart
     return {n: np.asarray(r[n][keep]) for n in r.dtype.names}
 

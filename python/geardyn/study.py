@@ -676,7 +676,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default=str(ROOT / "out" / "paper_study"))
     ap.add_argument("--design", default=None, help="a design file to run and analyse instead of the paper's (docs/ensembles.md); "
-                    "its dataset goes to OUT/dataset")
+                    "its dataset goes to OUT/dataset-HASH")
     ap.add_argument("--seeds", type=int, default=None, help="gear pairs per case (paper: 6)")
     ap.add_argument("--grades", default=None, help="comma-separated DIN grades for both sets (default: A at 10, B at 7)")
     ap.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")

@@ -202,8 +202,19 @@ impl CoSimulation for GearDynFmu {
                 *file = dir.join(file.as_str()).to_string_lossy().into_owned();
             }
         }
-        let sim = Simulation::with_inputs(params, inputs_from(values)).map_err(model_error)?;
         let ix = indices();
+        // The SA must resolve the mesh harmonic (FM0 and the difference signal are built on it):
+        // at least two points per mesh period.
+        let (points, teeth) = (values.integer(ix.sa_points), params.gear.teeth);
+        if (points as i64) < 2 * teeth as i64 {
+            return Err(ModelError::OutOfRange {
+                name: variables::SA_POINTS.0.into(),
+                value: points.to_string(),
+                allowed: format!(">= {} (2 x gear.teeth)", 2 * teeth as i64),
+                reason: "the synchronous average must resolve the mesh harmonic".into(),
+            });
+        }
+        let sim = Simulation::with_inputs(params, inputs_from(values)).map_err(model_error)?;
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
         let rate = values.real(ix.sensor_rate);
         if rate > 0.0 && rate < 1.0 {

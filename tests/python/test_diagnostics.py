@@ -99,7 +99,11 @@ def test_the_average_does_not_depend_on_the_output_rate(fmu_path):
 def test_reading_slower_than_the_sensor_is_refused(fmu_path):
     r, settle, _ = _sa_run(fmu_path, 1e-4)
     with pytest.raises(ValueError, match="sensor samples are missing"):
-        gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, settle, 25_000.0)
+        gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, settle)
+    # Every other sample read (80 us against 40 us) is refused too, not taken for a slower sensor.
+    r, settle, _ = _sa_run(fmu_path, 8e-5)
+    with pytest.raises(ValueError, match="sensor samples are missing"):
+        gd.sensor_samples(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"])
 
 
 def test_sensor_samples_are_the_mean_acceleration_over_their_period(fmu_path):

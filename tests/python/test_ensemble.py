@@ -137,7 +137,7 @@ def test_a_killed_run_resumes_without_losing_or_doubling_a_member(fmu_path, tmp_
     ('fixed = 3\n', "fixed: a table ([fixed]), not 3"),
     ('seeds = 2\n[record]\nsa = [7]\n', "record.sa: seed 7 is not among the design's seeds"),
     ('[record]\nsignals = {variables = ["mesh.force"], rate = 1e6}\n', "record.signals.rate = 1000000.0: allowed [1, 125000] Hz"),
-    ('[fixed]\n"sensor.sample_rate" = 1e6\n[record]\nsa = true\n', "recording needs a sample period of at least solver.step"),
+    ('[fixed]\n"sensor.sample_rate" = 1e6\n[record]\nsa = true\n', "recording the SA needs a sample period of at least solver.step"),
     ('[factors]\n"brake.torque" = [{name = "s", time = [0.0], value = [10.0]}, {name = "s", time = [0.0], value = [20.0]}]\n',
      "brake.torque = s: two different time series share this name"),
 ])
@@ -279,6 +279,9 @@ def test_an_input_as_a_time_series_is_applied_and_labelled_by_name(fmu_path, tmp
     assert list(m["brake.torque"]) == ["10.0", "ramp"]
     member = design.members[1]
     assert member["step"] <= 1e-3
+    # An input step below the solver's is the solver's: the design stands.
+    fine = ensemble.Design(text.replace("input_step = 1e-3", "input_step = 1e-6"), fmu_path)
+    assert fine.members[1]["step"] == 8e-6
     r = direct(fmu_path, {k: v for k, v in member["values"].items() if k != "brake.torque"}, member["step"], member["steps"],
                ["sa.rms"], inputs={"brake.torque": (ramp["time"], ramp["value"])})
     assert r["sa.rms"][-1] == m["sa.rms"][1]

@@ -1,5 +1,6 @@
 """GearDyn.fmu through fmpy: validation, simulation, physics, errors, call order, FMU state."""
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -269,3 +270,15 @@ def test_reset_restores_every_start_value(md, unzipdir):
     assert s.getInteger([vr(md, "seed")]) == [0]
     again, _ = run_steps(s, md, 0.0, 200)
     assert np.array_equal(expected, again)
+
+
+def test_an_average_too_coarse_for_the_mesh_harmonic_is_refused_with_its_bound(fmu_path):
+    # FM0 and the difference signal are built on the mesh harmonic: the SA needs at least two
+    # points per mesh period (2 x 49 for set A's gear). Below, a clear refusal at initialisation
+    # instead of a -inf sa.fm0 with fmi2OK.
+    from geardyn import study as ps
+
+    runner = ps.Runner(pathlib.Path(fmu_path).read_bytes())
+    with pytest.raises(ValueError, match=r"sa.points_per_revolution = 64 is out of range: allowed >= 98 \(2 x gear.teeth\)"):
+        runner.start({"sa.points_per_revolution": 64}, 0.01)
+    runner.start({"sa.points_per_revolution": 98}, 0.01)  # the bound itself runs

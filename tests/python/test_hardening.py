@@ -98,9 +98,10 @@ def test_crafted_states_are_refused_before_anything_is_stepped(md, unzipdir):
 
 def _mutation_worker(fmu, seed, n, queue, mid_average=False):
     """Mutated serialized states: each is refused, or restores and steps promptly to finite outputs.
-    With `mid_average`, the state is taken once the online average holds whole revolutions, and
-    every 8-byte word of it in turn is set to 1e300 (a crafted average whose moments overflow
-    passed every check up to 0.4.0 and gave NaN sa.kurtosis with fmi2OK)."""
+    With `mid_average`, the state is taken 5 ms before the average's second whole revolution
+    completes, and 1e300 is written at every byte offset of it in turn, the next step being 10 ms
+    (the state's doubles are not 8-byte aligned; a crafted average whose moments overflow passed
+    every check up to 0.3.0 and gave NaN sa.kurtosis with fmi2OK)."""
     import math
 
     from fmpy import extract as ex
@@ -115,10 +116,23 @@ def _mutation_worker(fmu, seed, n, queue, mid_average=False):
     if mid_average:
         s.setReal([next(v.valueReference for v in md.modelVariables if v.name == "sa.settle_time")], [0.01])
     s.exitInitializationMode()
-    for _ in range(200 if mid_average else 1):
+    if mid_average:
+        rev = next(v.valueReference for v in md.modelVariables if v.name == "sa.revolutions")
+        ring = []
+        while s.getInteger([rev])[0] < 2:
+            ring = (ring + [s.getFMUstate()])[-6:]
+            s.doStep(currentCommunicationPoint=t0, communicationStepSize=h)
+            t0 += h
+        st = ring[0]  # 5 or 6 ms before the second revolution completes
+        for other in ring[1:]:
+            s.freeFMUstate(other)
+        s.setFMUstate(st)
+        t0 -= h * len(ring)
+        h = 0.01
+    else:
         s.doStep(currentCommunicationPoint=t0, communicationStepSize=h)
         t0 += h
-    st = s.getFMUstate()
+        st = s.getFMUstate()
     data = bytearray(s.serializeFMUstate(st))
     s.freeFMUstate(st)
     outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
@@ -127,7 +141,7 @@ def _mutation_worker(fmu, seed, n, queue, mid_average=False):
     # A sweep first: -1e270 at every offset of the state's head (the values and the modal state;
     # a modal displacement of -1e270 once sent the online average into an endless loop), then
     # random mutations over the whole state.
-    sweep = ([("word", at) for at in range(0, len(data) - 8, 8)] if mid_average
+    sweep = ([("word", at) for at in range(len(data) - 8)] if mid_average
              else [("sweep", at) for at in range(min(len(data) - 8, 3000))])
     for kind, at in sweep + [("random", None)] * n:
         m = bytearray(data)
@@ -156,8 +170,8 @@ def _mutation_worker(fmu, seed, n, queue, mid_average=False):
             s.freeFMUstate(restored)
             continue
         try:
-            # Long enough for a revolution to complete in a mid-average state (0.1 s: 1.4 of them).
-            s.doStep(currentCommunicationPoint=t0, communicationStepSize=0.1 if mid_average else h)
+            # Mid-average, the step completes a revolution: the indicators are computed anew.
+            s.doStep(currentCommunicationPoint=t0, communicationStepSize=h)
             counts["stepped"] += 1
             if not all(math.isfinite(v) for v in s.getReal(outs)):
                 counts["nonfinite_ok"] += 1
@@ -185,7 +199,7 @@ def test_mutated_states_never_hang_and_never_give_non_finite_outputs_with_ok(fmu
     counts = q.get(timeout=5)
     print(counts)
     counts_total = counts["total"]
-    assert counts_total > 2000
+    assert counts_total > (15000 if mid_average else 3000)
     assert counts["nonfinite_ok"] == 0, counts
     assert counts["refused"] > 0 and sum(v for k, v in counts.items() if k not in ("nonfinite_ok", "total")) == counts_total, counts
 

@@ -139,13 +139,20 @@ def test_the_container_follows_a_brake_torque_profile_from_a_csv(tmp_path):
 
 
 def test_the_container_s_parameters_reach_the_embedded_fmus(tmp_path):
-    # drive.speed_setpoint reaches Motor.fmu (the rig settles at 30 rps instead of 40), and the
-    # gearbox's fault and seed reach GearDyn (its SA differs from the default run's).
+    # Each exposed parameter on its own against the default run: the drive's set-point settles
+    # the rig at 30 rps; GearDyn's seed, fault, grades and contact law change its vibration (and
+    # a value GearDyn refuses is refused through the container).
     box = rig.container(rig.SSP, STEP, tmp_path)
-    stop = rig.SETTLE + 0.4
-    base = rig.run_container(box, stop, STEP)
-    other = rig.run_container(box, stop, STEP, start_values={"drive.speed_setpoint": 2 * math.pi * 30, "gearbox.seed": 7,
-                                                             "gearbox.fault.diameter": 3e-3})
-    w = other["time"] >= rig.SETTLE
-    assert abs(np.mean(other["drive.speed"][w]) - 2 * math.pi * 30) < 0.005 * 2 * math.pi * 30
-    assert not np.array_equal(base["gearbox.acceleration_y"], other["gearbox.acceleration_y"])
+    stop = rig.SETTLE + 0.2
+    base = rig.run_container(box, stop, STEP)["gearbox.acceleration_y"]
+    slow = rig.run_container(box, rig.SETTLE + 0.4, STEP, start_values={"drive.speed_setpoint": 2 * math.pi * 30})
+    w = slow["time"] >= rig.SETTLE
+    assert abs(np.mean(slow["drive.speed"][w]) - 2 * math.pi * 30) < 0.005 * 2 * math.pi * 30
+    for name, value in [("gearbox.seed", 7), ("gearbox.fault.diameter", 3e-3), ("gearbox.gear.grade", 6),
+                        ("gearbox.pinion.grade", 6), ("gearbox.mesh.contact_model", 2)]:
+        other = rig.run_container(box, stop, STEP, start_values={name: value})["gearbox.acceleration_y"]
+        assert not np.array_equal(base, other), name
+    same = rig.run_container(box, stop, STEP, start_values={"gearbox.seed": 0})["gearbox.acceleration_y"]
+    assert np.array_equal(base, same), "the default seed reproduces the default run"
+    with pytest.raises(FMICallException):
+        rig.run_container(box, 0.01, STEP, start_values={"gearbox.gear.grade": 99})
