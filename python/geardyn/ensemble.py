@@ -46,7 +46,7 @@ import numpy as np
 from . import diagnostics as gd
 from . import study as ps
 
-FORMAT = 2
+FORMAT = 3
 DENSITY = 7850.0  # kg/m^3, steel: the "steel-disc" bodies
 #: what a member records beside its labels: the online indicators and the regime figures
 RECORDED = ["sa." + k for k in ps.INDICATORS] + ["sa.revolutions"] + list(ps.REGIME.values())
@@ -259,9 +259,9 @@ class Design:
                         problems.append(f"motor.speed = {speed if not isinstance(speed, dict) else speed['name']}: a constant of at least "
                                         "1 rad/s in magnitude, for the run's length to follow from its revolutions")
                         continue
-                    stop = self._duration(full)
+                    stop, revolution = self._duration(full)
                     record_sa = self.sa is True or (isinstance(self.sa, list) and seed in self.sa)
-                    step, steps = self.grid(full, stop, record_sa, problems)
+                    step, steps = self.grid(full, stop, revolution, record_sa, problems)
                     # The key names what the member computes and records: every value (defaults
                     # too, so a default given explicitly is the same run), run length, grid.
                     key = hashlib.sha256(json.dumps([full, stop, step, record_sa, self.signals], sort_keys=True).encode()).hexdigest()[:16]
@@ -330,13 +330,14 @@ class Design:
             self.signals = {"variables": names, "rate": float(rate), "start": float(start), "stop": None if stop is None else float(stop)}
         self.record = {"signals": self.signals}
 
-    def grid(self, values, stop, record_sa=False, problems=None):
-        """A member's communication step and step count. Steps are whole multiples of the solver's
-        step, so every member's trajectory is the same bits whatever it records: about 20 steps
-        for the indicators alone; the sensor's period where the SA is recorded (its samples are
-        read once each); with signals, the sensor's period wherever the design records an SA (so
-        that every member's window has one rate), else the signals' period in whole solver steps;
-        at most record.input_step with a time-series input."""
+    def grid(self, values, stop, revolution, record_sa=False, problems=None):
+        """A member's communication step and step count (study.whole_steps). Steps are whole
+        multiples of the solver's step, so every member's trajectory is the same bits whatever it
+        records, and at most 0.04 of a gear revolution, so every member averages exactly its
+        revolutions: about 20 steps for the indicators alone; the sensor's period where the SA is
+        recorded (its samples are read once each); with signals, the sensor's period wherever
+        the design records an SA, else the signals' period in whole solver steps; at most
+        record.input_step with a time-series input."""
         solver = values["solver.step"]
         rate = values["sensor.sample_rate"]
         sensor = 1.0 / rate if rate > 0 else solver
@@ -349,20 +350,13 @@ class Design:
             periods.append(solver * max(1, round(1.0 / self.signals["rate"] / solver)))
         if any(isinstance(v, dict) for v in values.values()):
             periods.append(max(self.input_step, solver))
-        if periods:
-            step = min(periods)
-            m = step / solver
-            if abs(m - round(m)) > 1e-9:
-                step = solver * max(1, math.floor(m))
-        else:
-            step = solver * max(1, round(stop / 20 / solver))
-        return step, max(1, math.ceil(stop / step - 1e-9))
+        return ps.whole_steps(stop, solver, min(periods + [stop / 20, ps.STEP_SHARE * revolution]))
 
     def _duration(self, values):
         """The settling time and whole gear revolutions of the gears actually simulated."""
         zp, zg = values["pinion.teeth"], values["gear.teeth"]
         revolution = 2 * math.pi / (abs(values["motor.speed"]) * zp / zg)
-        return self.settle + ((self.revolutions or zp) + 1.05) * revolution
+        return self.settle + ((self.revolutions or zp) + 1.05) * revolution, revolution
 
     def simulated_time(self):
         return sum(m["stop"] for m in self.members)
@@ -584,8 +578,10 @@ def open(path):  # noqa: A001 - the datastore's verb
     members = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
     if len(members):
         # Numbered by the design last run over the folder: one that grew renumbers its members.
-        order = {k: i for i, k in enumerate(meta["keys"])}
-        members["member"] = members["key"].map(order).astype("int64")
+        # (A folder of format 2, before the keys were kept, keeps the numbers it was written with.)
+        if "keys" in meta:
+            order = {k: i for i, k in enumerate(meta["keys"])}
+            members["member"] = members["key"].map(order).astype("int64")
         members = members.sort_values("member").reset_index(drop=True)
     return Ensemble(members, meta, path)
 

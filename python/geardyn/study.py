@@ -104,10 +104,14 @@ def start_values(gear_set, grade, diameter, seed, set_b=None, extra=None):
     return values
 
 
-def duration(gear_set):
+def revolution_period(gear_set):
     zp, zg = SETS[gear_set]["teeth"]
-    revolution = 2 * math.pi / (MOTOR * zp / zg)
-    return SETTLE + (zp + 1.05) * revolution  # z_p whole revolutions after the first boundary
+    return 2 * math.pi / (MOTOR * zp / zg)
+
+
+def duration(gear_set):
+    zp, _ = SETS[gear_set]["teeth"]
+    return SETTLE + (zp + 1.05) * revolution_period(gear_set)  # z_p whole revolutions after the first boundary
 
 
 class Runner:
@@ -317,6 +321,21 @@ REGIME = {"contact_fraction": "sa.contact_fraction", "kinematic_error_um": "mesh
           "static_deflection_um": "mesh.static_deflection", "pinion_class": "pinion.inspected_grade", "gear_class": "gear.inspected_grade"}
 
 
+#: The longest communication step, as a share of a gear revolution. A run ends on a whole
+#: number of steps at or just before its length, which leaves 0.05 to 1.05 revolutions beyond
+#: the averaged ones: a step of at most 0.04 of a revolution keeps the end inside that margin,
+#: so every run averages exactly the revolutions asked, whatever its step.
+STEP_SHARE = 0.04
+
+
+def whole_steps(stop, solver, longest):
+    """(step, steps): the longest whole multiple of `solver` not above `longest` (at least one),
+    and as many of them as fit in `stop`. The FMU keeps its solver step on such a grid, so runs
+    on any of them share their trajectory bit for bit."""
+    step = solver * max(1, math.floor(longest / solver + 1e-9))
+    return step, max(1, math.floor(stop / step + 1e-9))
+
+
 def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None, law="", model=""):
     """One run: the FMU's online SA indicators at the end, the contact fraction of the averaging
     window, the pair's kinematic error and static deflection (µm) and the gears' inspected
@@ -325,9 +344,8 @@ def run_case(fmu, gear_set, grade, case, diameter, seed, set_b=None, extra=None,
     start = start_values(gear_set, grade, diameter, seed, set_b, extra)
     # About 20 communication steps of whole solver steps: the same trajectory, bit for bit, as
     # sa_waveform's 25 kHz steps and an ensemble member's.
-    solver = start.get("solver.step", SOLVER_STEP)
-    step = solver * max(1, round(duration(gear_set) / 20 / solver))
-    steps = math.ceil(duration(gear_set) / step - 1e-9)
+    stop, revolution = duration(gear_set), revolution_period(gear_set)
+    step, steps = whole_steps(stop, start.get("solver.step", SOLVER_STEP), min(stop / 20, STEP_SHARE * revolution))
     r = runner(fmu).run(start, steps * step, steps, [], step=step, final=names)
     row = {"law": law, "profile_model": model, "set": gear_set, "grade": grade, "case": case, "diameter_mm": diameter * 1e3, "seed": seed,
            "revolutions": int(r["sa.revolutions"][-1])}
@@ -343,8 +361,7 @@ def sa_waveform(fmu, gear_set, grade, diameter, seed, set_b=None, extra=None, si
     FMU's own average of its sensor's samples (docs/model.md §9), whose indicators runs.csv holds;
     another signal is sampled at 25 kHz and averaged the same way."""
     start = start_values(gear_set, grade, diameter, seed, set_b, extra)
-    period = 1.0 / 25_000.0  # the sensor's (and the paper's) rate: 5 solver steps
-    steps = math.ceil(duration(gear_set) / period - 1e-9)
+    period, steps = whole_steps(duration(gear_set), start.get("solver.step", SOLVER_STEP), 1.0 / 25_000.0)  # the sensor's period
     if signal == "vibration.acceleration_y":
         r = runner(fmu).run(start, steps * period, steps, gd.SENSOR_OUTPUTS, step=period)
         sa, _ = gd.sensor_average(r["sensor.time"], r["sensor.angle"], r["sensor.acceleration"], 1024, SETTLE, 25_000.0)

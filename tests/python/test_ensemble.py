@@ -65,8 +65,10 @@ def test_a_design_on_own_gears_gives_every_member_labelled_and_equal_to_a_direct
     assert len(m) == 24 and ens.complete() and m["key"].is_unique
     for label in ["gear.grade", "fault.diameter", "brake.torque", "seed", "sa.kurtosis", "sa.contact_fraction", "gear.inspected_grade", "guid"]:
         assert label in m.columns and m[label].notna().all(), label
-    # Every combination of the levels, with each seed once.
+    # Every combination of the levels, with each seed once; every member, recording or not,
+    # averages exactly one hunting cycle (z_p = 23 revolutions), whatever its step.
     assert m.groupby(["gear.grade", "fault.diameter", "brake.torque"]).size().eq(3).all()
+    assert (m["sa.revolutions"] == 23).all(), m["sa.revolutions"].value_counts()
     # Own gears: 23/41 teeth with steel-disc bodies, not set A's; classes follow the grade.
     assert (m["gear.inspected_grade"] == m["gear.grade"]).all()
     body = ensemble.steel_disc({"module": 2e-3, "face_width": 15e-3, "pinion.teeth": 23, "gear.teeth": 41, "pinion.bore_radius": 10e-3, "gear.bore_radius": 10e-3})
@@ -75,7 +77,8 @@ def test_a_design_on_own_gears_gives_every_member_labelled_and_equal_to_a_direct
     # same communication steps, bit for bit (a grid other by an ulp would move the last bits).
     for member in design.members[::5]:
         ratio = member["step"] / 8e-6  # whole solver steps (to the ulps of the division)
-        assert member["steps"] * member["step"] >= member["stop"] and abs(ratio - round(ratio)) < 1e-9, ratio
+        end = member["steps"] * member["step"]  # on the grid, at or just before the run's length
+        assert member["stop"] - member["step"] < end <= member["stop"] and abs(ratio - round(ratio)) < 1e-9, ratio
         r = direct(fmu_path, member["values"], member["step"], member["steps"], ["sa.kurtosis", "sa.rms", "sa.fm4", "sa.revolutions"])
         row = m[m["member"] == member["member"]].iloc[0]
         assert (r["sa.kurtosis"][-1], r["sa.rms"][-1], r["sa.fm4"][-1]) == (row["sa.kurtosis"], row["sa.rms"], row["sa.fm4"])
@@ -257,6 +260,7 @@ def test_recorded_waveforms_and_signals_come_back_and_agree_with_the_online_indi
     alone = ensemble.Design(text.replace("sa = [1]\n", "").split("signals")[0], fmu_path)
     ensemble.run(alone, tmp_path / "alone", fmu_path, log=lambda _: None)
     a = ensemble.open(tmp_path / "alone").members
+    assert (m["sa.revolutions"] == 3).all() and (a["sa.revolutions"] == 3).all()
     for name in ["sa.rms", "sa.kurtosis", "sa.fm4", "sa.contact_fraction"]:
         assert np.array_equal(a[name], m[name]), name
     # The signal window against a direct fmpy run on the member's grid.

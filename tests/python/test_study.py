@@ -1,5 +1,7 @@
 """The study's own logic: the detectability rule and the output files, on a small grid."""
 
+import pytest
+
 from geardyn import study as ps
 
 
@@ -158,3 +160,15 @@ def test_a_rig_variant_with_a_bad_value_passes_on_fmu_builds_message(tmp_path):
 
     with pytest.raises(ValueError, match=r"gear.grade = 13 is out of range: allowed \[1, 12\]"):
         rig.variant(tmp_path, "bad", {"gear.grade": 13})
+
+
+def test_a_study_run_and_its_waveform_are_the_same_run(fmu_path):
+    # run_case (about 20 communication steps) and sa_waveform (25 kHz) step on whole solver
+    # steps, so the waveform behind figure_sa.png is the run whose indicators runs.csv holds.
+    from geardyn import diagnostics as gd
+
+    row = ps.run_case(fmu_path, "B", 7, "F3", 3e-3, 2)
+    sa = ps.sa_waveform(fmu_path, "B", 7, 3e-3, 2)
+    assert row["revolutions"] == 17  # z_p: one hunting cycle, not one more
+    for k, v in gd.indicators(sa, 38).items():
+        assert row[k] == pytest.approx(v, rel=1e-9), k
