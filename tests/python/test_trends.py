@@ -23,20 +23,20 @@ VARIANTS = [("linear", "paper"), ("unilateral", "paper"), ("unilateral", "as_man
 # command `.venv/bin/python -m pytest tests/python/test_trends.py -k unilateral --runxfail`.
 DEFAULT_FAILS = {
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-paper-A-kurtosis]":
-        "set A median kurtosis H, F3, F5 = 4.33, 4.45, 4.35: the DIN 10 pair rattles at 10 N m and corner "
+        "set A median kurtosis H, F3, F5 = 4.35, 4.44, 4.33: the DIN 10 pair rattles at 10 N m and corner "
         "contact catches the gears inside the cut (2.5 um of flight instead of 44), so F5 does not rise",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-paper-A-rms]":
-        "set A median RMS H, F3, F5 = 599.2, 604.2, 601.0 m/s2: the rattling of DIN 10 at 10 N m drowns every fault",
+        "set A median RMS H, F3, F5 = 602.2, 607.3, 604.7 m/s2: the rattling of DIN 10 at 10 N m drowns every fault",
     "test_detectability_masks_a_f1_and_gives_b_from_f1_by_kurtosis[unilateral-paper]":
         "detectable by kurtosis (6 seeds): set A none up to F5, set B from F2; the experiment saw F3 and F1",
     # Gears as manufactured (the default): the pitch deviations give some healthy pairs a
     # once-per-revolution impulse of their own, and some pairs mask the fault at every size.
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-A-kurtosis]":
-        "set A median kurtosis H, F3, F5 = 4.55, 5.36, 5.36: F3 rises, F5 no further (contact fraction 0.35-0.62: the pair rattles)",
+        "set A median kurtosis H, F3, F5 = 4.56, 5.37, 5.32: F3 rises, F5 no further (contact fraction 0.35-0.62: the pair rattles)",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-A-rms]":
-        "set A median RMS H, F3, F5 = 645, 689, 683 m/s2: F3 rises, F5 no further",
+        "set A median RMS H, F3, F5 = 650, 693, 688 m/s2: F3 rises, F5 no further",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-B-kurtosis]":
-        "set B median kurtosis H, F3, F5 = 3.83, 15.6, 15.0: a fourfold rise by F3, none after",
+        "set B median kurtosis H, F3, F5 = 3.84, 15.6, 15.0: a fourfold rise by F3, none after",
     "test_detectability_masks_a_f1_and_gives_b_from_f1_by_kurtosis[unilateral-as_manufactured]":
         "detectable by kurtosis (6 seeds): none on either set; healthy set B spans 2.7-6.6 and seed 2 stays at 4.2-4.3 up to F5",
 }
