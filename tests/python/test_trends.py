@@ -38,7 +38,7 @@ DEFAULT_FAILS = {
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-B-kurtosis]":
         "set B median kurtosis H, F3, F5 = 3.84, 15.6, 15.0: a fourfold rise by F3, none after",
     "test_detectability_masks_a_f1_and_gives_b_from_f1_by_kurtosis[unilateral-as_manufactured]":
-        "detectable by kurtosis (6 seeds): none on either set; healthy set B spans 2.7-6.6 and seed 2 stays at 4.2-4.3 up to F5",
+        "detectable by kurtosis (6 seeds): none on either set; healthy set B spans 2.7-6.5 and seed 2 stays at 3.9-4.3 up to F5",
 }
 
 
