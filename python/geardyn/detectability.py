@@ -177,7 +177,7 @@ def part_averaging(run, seeds, out):
     jobs = [("A", 10, c, d, seed, run.set_b, start, {}) for c, d in [("H", 0.0), ("F3", 3e-3)] for seed in range(seeds)]
     rows = [r for rs in run.map(jobs, "averaging", kind="averaging") for r in rs]
     lines = [f"Set A, grade 10, 10 N m, the default: PoD of F3 by kurtosis at {FAR:.0%} false alarms over {seeds} seeds, against the "
-             "number of gear revolutions in the synchronous average (the study averages 17 or 18).", "",
+             "number of gear revolutions in the synchronous average (the study averages z_p = 17, one hunting cycle).", "",
              "| revolutions | PoD F3 | AUC F3 | healthy kurtosis, median | F3 kurtosis, median |", "|---|---|---|---|---|"]
     import matplotlib
 

@@ -307,8 +307,6 @@ _RUNNERS = {}
 
 def runner(fmu):
     """This process's Runner for an FMU given as its bytes (what Dask workers receive) or a path."""
-    import hashlib
-
     data = fmu if isinstance(fmu, (bytes, bytearray)) else pathlib.Path(fmu).read_bytes()
     key = hashlib.sha256(data).hexdigest()
     if key not in _RUNNERS:

@@ -6,7 +6,7 @@ pub mod variables;
 use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::{indicators, Indicators, IntegratingSensor, OnlineSynchronousAverage, Sample};
-use crate::model::{Inputs, Observation, ParameterError, Parameters, Simulation, State};
+use crate::model::{Inputs, ParameterError, Parameters, Simulation, State};
 use fmi_layer::global::Global;
 use fmi_layer::{CoSimulation, ModelError, ModelInfo, Value, Values, VariableTable};
 use variables::{ParamKind, ReadKind};
@@ -34,35 +34,36 @@ pub struct Snapshot {
     indicators: Indicators,
 }
 
-/// The indicators by their output names.
-fn named(i: &Indicators) -> [(&'static str, f64); 8] {
-    [
-        ("sa.rms", i.rms),
-        ("sa.kurtosis", i.kurtosis),
-        ("sa.crest_factor", i.crest_factor),
-        ("sa.fm0", i.fm0),
-        ("sa.fm4", i.fm4),
-        ("sa.m6a", i.m6a),
-        ("sa.m8a", i.m8a),
-        ("sa.energy_ratio", i.energy_ratio),
-    ]
+/// The indicators by their output names, from the variable table's `sa.*` rows.
+fn named(i: &Indicators) -> Vec<(&'static str, f64)> {
+    indices()
+        .readings
+        .iter()
+        .filter_map(|(_, r)| match r.kind {
+            ReadKind::Sa(f) => Some((r.name, f(i))),
+            _ => None,
+        })
+        .collect()
 }
 
-/// One internal step's observation into the sensor and the online average.
-fn observe(o: &Observation, sensor: &mut Option<IntegratingSensor>, last: &mut Sample, sa: &mut OnlineSynchronousAverage) {
+/// One internal step into the sensor and the online average. The integrating sensor needs the
+/// velocity, the point sampling of 0.3.0 the acceleration: each reads only its own.
+fn observe(sim: &Simulation, sensor: &mut Option<IntegratingSensor>, last: &mut Sample, sa: &mut OnlineSynchronousAverage) {
+    let (time, angle) = (sim.state().time, sim.gear_angle());
     match sensor {
         Some(s) => {
             let before = sa.revolutions();
-            s.push(o.time, o.gear_angle, o.velocity_y, |x| {
+            s.push(time, angle, sim.sensor_velocity(), |x| {
                 sa.push(x.time, x.angle, x.value);
                 *last = x;
             });
             // The contact fraction counts solver steps, whatever the sensor's clock.
-            sa.count_flag(o.gear_angle, o.drive_contact, before);
+            sa.count_flag(angle, sim.drive_contact(), before);
         }
         None => {
-            sa.push_flagged(o.time, o.gear_angle, o.acceleration_y, o.drive_contact);
-            *last = Sample { index: last.index + 1, time: o.time, angle: o.gear_angle, value: o.acceleration_y };
+            let value = sim.sensor_acceleration();
+            sa.push_flagged(time, angle, value, sim.drive_contact());
+            *last = Sample { index: last.index + 1, time, angle, value };
         }
     }
 }
@@ -226,9 +227,9 @@ impl CoSimulation for GearDynFmu {
                 reason: String::new(),
             });
         }
-        let o = sim.observation();
-        let sensor = (rate > 0.0).then(|| IntegratingSensor::new(rate, o.time, o.gear_angle, o.velocity_y));
-        let last = Sample { index: 0, time: o.time, angle: o.gear_angle, value: 0.0 };
+        let (time, angle) = (sim.state().time, sim.gear_angle());
+        let sensor = (rate > 0.0).then(|| IntegratingSensor::new(rate, time, angle, sim.sensor_velocity()));
+        let last = Sample { index: 0, time, angle, value: 0.0 };
         Ok(GearDynFmu { sim, sensor, last, sa, indicators: Indicators::default() })
     }
 
@@ -245,7 +246,7 @@ impl CoSimulation for GearDynFmu {
         let before = self.sa.revolutions();
         let (sensor, last, sa) = (&mut self.sensor, &mut self.last, &mut self.sa);
         self.sim
-            .advance_observed(h, inputs_from(values), |o| observe(o, sensor, last, sa))
+            .advance_observed(h, inputs_from(values), |s| observe(s, sensor, last, sa))
             .map_err(|e| ModelError::StepFailed(e.to_string()))?;
         // Indicators change only with a new whole revolution: computed once per revolution.
         if self.sa.revolutions() != before {

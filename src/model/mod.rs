@@ -21,4 +21,4 @@ pub mod mesh_force;
 pub mod modal_step;
 pub mod simulation;
 pub mod system;
-pub use simulation::{internal_steps, Inputs, Observation, Outputs, SimError, Simulation, State};
+pub use simulation::{internal_steps, Inputs, Outputs, SimError, Simulation, State};

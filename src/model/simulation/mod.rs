@@ -55,21 +55,6 @@ impl Default for Inputs {
     }
 }
 
-/// What is read after each internal step for the sensor and the online average
-/// (`Simulation::observation`, docs/model.md §9). SI units.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Observation {
-    pub time: f64,
-    /// Gear ("Out" shaft) angle, rad.
-    pub gear_angle: f64,
-    /// vibration.acceleration_y: both gears' y accelerations summed (the sensor point), m/s².
-    pub acceleration_y: f64,
-    /// The sensor point's velocity, the same sum of the y velocities, m/s.
-    pub velocity_y: f64,
-    /// Some pair pushes on its drive flank.
-    pub drive_contact: bool,
-}
-
 /// Every output of docs/model.md §8 at the current time. SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {

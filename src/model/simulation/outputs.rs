@@ -30,19 +30,24 @@ impl Simulation {
         (0..pos.n).any(|i| sol.eval.pieces[i] == Piece::Drive && pos.pairs[i].drive_compression(&sol.y) > 0.0)
     }
 
-    /// What the vibration sensor and the online average read after a step (docs/model.md §9):
-    /// the gear angle and vibration.acceleration_y computed exactly as `outputs` computes them,
-    /// the sensor point's velocity, and whether the drive flank is in contact.
-    pub fn observation(&self) -> Observation {
+    // What the vibration sensor and the online average read after a step (docs/model.md §9),
+    // each on its own so that a reader computes only what it uses: the gear angle and
+    // vibration.acceleration_y exactly as `outputs` computes them, and the sensor point's velocity.
+
+    /// Gear ("Out" shaft) angle, rad.
+    pub fn gear_angle(&self) -> f64 {
+        self.state.motor_angle * self.ratio + self.dof(GEAR_ROT, &self.state.eta)
+    }
+
+    /// vibration.acceleration_y: both gears' y accelerations summed (the sensor point), m/s².
+    pub fn sensor_acceleration(&self) -> f64 {
         let acc = self.modal_acceleration();
-        let st = &self.state;
-        Observation {
-            time: st.time,
-            gear_angle: st.motor_angle * self.ratio + self.dof(GEAR_ROT, &st.eta),
-            acceleration_y: self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc),
-            velocity_y: self.dof(PINION_Y, &st.eta_dot) + self.dof(GEAR_Y, &st.eta_dot),
-            drive_contact: self.drive_contact(),
-        }
+        self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc)
+    }
+
+    /// The sensor point's velocity, the same sum of the y velocities, m/s.
+    pub fn sensor_velocity(&self) -> f64 {
+        self.dof(PINION_Y, &self.state.eta_dot) + self.dof(GEAR_Y, &self.state.eta_dot)
     }
 
     pub fn outputs(&self) -> Outputs {

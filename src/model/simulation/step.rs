@@ -119,12 +119,13 @@ impl Simulation {
     /// speed acts at the start of the interval as a step of the prescribed motor: the bodies keep
     /// their absolute velocities, so the deviation velocities jump (the exact impulse response).
     pub fn advance(&mut self, dt: f64, inputs: Inputs) -> Result<(), SimError> {
-        self.advance_inner::<false>(dt, inputs, |_| {})
+        self.advance_inner::<false>(dt, inputs, |_: &Simulation| {})
     }
 
-    /// `advance`, calling `observe` with the `Observation` after every internal step: what the
-    /// sensor, the online synchronous average and its contact fraction read (docs/model.md §9).
-    pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, observe: impl FnMut(&Observation)) -> Result<(), SimError> {
+    /// `advance`, handing the simulation to `observe` after every internal step: the sensor, the
+    /// online synchronous average and its contact fraction read it there (`gear_angle`,
+    /// `sensor_velocity`, `sensor_acceleration`, `drive_contact`; docs/model.md §9).
+    pub fn advance_observed(&mut self, dt: f64, inputs: Inputs, observe: impl FnMut(&Simulation)) -> Result<(), SimError> {
         self.advance_inner::<true>(dt, inputs, observe)
     }
 
@@ -133,7 +134,7 @@ impl Simulation {
         &mut self,
         dt: f64,
         inputs: Inputs,
-        mut observe: impl FnMut(&Observation),
+        mut observe: impl FnMut(&Simulation),
     ) -> Result<(), SimError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::BadArgument { name: "communication step", value: dt, allowed: "> 0" });
@@ -161,7 +162,7 @@ impl Simulation {
             self.step(h);
             self.state.time = if k == n { t0 + dt } else { t0 + dt * (k as f64 / n as f64) };
             if OBSERVE {
-                observe(&self.observation());
+                observe(self);
             }
         }
         self.state.time = t0 + dt;
