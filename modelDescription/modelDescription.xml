@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ddae6736-efb6-346c-d0d8-dcdafd90ba97}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.4.0" generationTool="GearDyn 0.4.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ddae6736-efb6-346c-d0d8-dcdafd90ba97}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.5.0" generationTool="GearDyn 0.5.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

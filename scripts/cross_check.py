@@ -41,12 +41,16 @@ OUTPUTS = [
 ]
 OPT = {"StartTime": 0.0, "StopTime": 0.2, "StepSize": 1.25e-4, "RelTol": 1e-6}
 # Earlier releases whose references (tests/reference/<release>/) the current build still
-# reproduces byte for byte, given that release's settings as extra start values: 0.1.0's solver,
+# reproduces, given that release's settings as extra start values: 0.1.0's solver,
 # up to 0.2.0 the paper's profile model (profile_model = paper, value 2 of ProfileModel), and up
 # to 0.3.0 the synchronous average of the point value at every solver step (sensor.sample_rate 0).
 POINT_SA = {"sensor.sample_rate": 0.0}
 PAPER = {"profile_model": 2} | POINT_SA
-LEGACY = {"0.1.0": {"solver.order": 2, "solver.step": 2.5e-6} | PAPER, "0.2.0": PAPER, "0.3.0": POINT_SA}
+LEGACY = {"0.1.0": {"solver.order": 2, "solver.step": 2.5e-6} | PAPER, "0.2.0": PAPER, "0.3.0": POINT_SA, "0.4.0": {}}
+# Up to 0.4.0 the maths came from the platform's libm; 0.5.0's own (src/maths.rs) moves the last
+# bits, so those references are reproduced to within this share of each signal's scale, not
+# byte for byte (0.5.0's worst is 1.5e-10, fault.contact_angle of SetA_F3).
+LEGACY_TOLERANCE = 1e-8
 SETTLE = {"sa.settle_time": 0.02}
 
 
@@ -141,6 +145,19 @@ def validate(result_csv, ref_csv):
     from fmpy.cross_check import validate_result
 
     return validate_result(result=read_csv(result_csv), reference=read_csv(ref_csv), t_start=OPT["StartTime"], t_stop=OPT["StopTime"])
+
+
+def largest_deviation(a_csv, b_csv):
+    """The largest difference between two CSVs of the same names and times, as a share of each
+    signal's range or magnitude in a, whichever is larger (a contact angle that stays within
+    1e-12 of 20 degrees has no range to speak of): (share, name)."""
+    a, b = read_csv(a_csv), read_csv(b_csv)
+    assert a.dtype.names == b.dtype.names and a.shape == b.shape, "different names or rows"
+    worst = (0.0, "")
+    for n in a.dtype.names:
+        scale = max(np.ptp(a[n]), np.abs(a[n]).max()) or 1.0
+        worst = max(worst, (float(np.abs(a[n] - b[n]).max() / scale), n))
+    return worst
 
 
 def same_values(a_csv, b_csv):

@@ -6,6 +6,7 @@
 //!   crate), which knows a model only through its trait and table.
 pub mod diagnostics;
 pub mod fmu;
+pub mod maths;
 pub mod model;
 
 /// The generic FMI layer, re-exported for the tests and tools that drive GearDyn through it.

@@ -2,6 +2,7 @@
 //! classifies gears of known deviations as a hand computation does; gear files round-trip bit
 //! for bit and bad ones are refused with their line.
 use geardyn::diagnostics::ensemble::map_parallel;
+use geardyn::maths;
 use geardyn::model::as_manufactured::DeviationLevel;
 use geardyn::model::gear_flanks::{FlankFrame, GearFlanks, EVALUATION_RANGE};
 use geardyn::model::measured_gear::{write_gear_file, MeasuredGear, HEADER};
@@ -105,7 +106,7 @@ fn the_inspection_classifies_known_gears_as_computed_by_hand() {
     // F_pT(8) = (0.245 + 0.55 sqrt(122.5) + 1.75 + 12) x 2.828 = 56.8 -> 57 um; F_rT(8) = 0.9 x that
     // unrounded = 51.1 -> 51 um; F_rT(7) = 36.1 -> 36 um.
     let f = set_a_gear();
-    let cos = f.pressure_angle.cos();
+    let cos = maths::cos(f.pressure_angle);
     let zero = |_: usize| 0.0;
     // A pure slope of s over the evaluation range: F_alpha = f_Halpha = s, f_falpha = 0.
     for (s, class) in [(14e-6 * 0.999, 8), (14e-6 * 1.001, 9)] {
@@ -133,7 +134,7 @@ fn the_inspection_classifies_known_gears_as_computed_by_hand() {
     let z = f.teeth as usize;
     let theta = |k: usize| 2.0 * std::f64::consts::PI * k as f64 / z as f64;
     for (e, class) in [(25.4e-6, 8), (25.65e-6, 9), (17.9e-6, 7)] {
-        let g = measured(f, |_, _| 0.0, |k| e / cos * theta(k).sin(), Some(&|k| e * theta(k).cos()));
+        let g = measured(f, |_, _| 0.0, |k| e / cos * maths::sin(theta(k)), Some(&|k| e * maths::cos(theta(k))));
         let flanks = GearFlanks::Measured(g.clone());
         let ins = geardyn::model::inspection::inspect(&f, z, |k, u| flanks.deviation(k, u), g.runout.as_deref());
         assert!((ins.runout.unwrap() / (2.0 * e) - 1.0).abs() < 2.1e-3, "runout {:?} of e = {e}", ins.runout);
@@ -141,7 +142,7 @@ fn the_inspection_classifies_known_gears_as_computed_by_hand() {
         assert_eq!(ins.class(&f), Some(class), "eccentricity {e}");
     }
     // Without runout readings the same gear classifies by its pitch alone.
-    let g = measured(f, |_, _| 0.0, |k| 25.65e-6 / cos * theta(k).sin(), None);
+    let g = measured(f, |_, _| 0.0, |k| 25.65e-6 / cos * maths::sin(theta(k)), None);
     assert_eq!(class_of(&g), Some(8));
     // The tolerances the hand computation used.
     let t = FlankTolerances::iso1328(8, 2.5e-3, 122.5e-3);
@@ -196,7 +197,7 @@ fn an_eccentric_gear_as_drawn_shows_it_in_runout_pitch_and_profile_slope() {
         (t.slope, t.form, t.position) = (0.0, 0.0, 0.0);
     }
     let ins = g.inspection();
-    let cos = g.frame.pressure_angle.cos();
+    let cos = maths::cos(g.frame.pressure_angle);
     assert!((ins.runout.unwrap() / (2.0 * e) - 1.0).abs() < 2.1e-3, "{:?}", ins.runout);
     assert!((ins.cumulative_pitch / (2.0 * e / cos) - 1.0).abs() < 2.1e-3, "{}", ins.cumulative_pitch);
     let turn = EVALUATION_RANGE * g.frame.length / g.frame.base_radius;

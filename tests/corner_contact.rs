@@ -1,5 +1,6 @@
 //! Corner contact outside the path of contact (docs/model.md §5.1): the rigid geometry against an
 //! independent brute-force construction, and what the contact does in the dynamics.
+use geardyn::maths;
 use geardyn::model::corner_contact::CornerGeometry;
 use geardyn::model::{Geometry, Parameters};
 use std::f64::consts::PI;
@@ -9,13 +10,13 @@ use std::f64::consts::PI;
 /// point = B(theta) + rho (-sin theta, cos theta). Independent of the model's polar-angle formulas.
 fn string_point(c: (f64, f64), rb: f64, theta0: f64, rho: f64) -> (f64, f64) {
     let th = theta0 - rho / rb;
-    (c.0 + rb * th.cos() - rho * th.sin(), c.1 + rb * th.sin() + rho * th.cos())
+    (c.0 + rb * maths::cos(th) - rho * maths::sin(th), c.1 + rb * maths::sin(th) + rho * maths::cos(th))
 }
 
 /// The outward normal of that involute at string length rho: along the string.
 fn string_normal(rb: f64, theta0: f64, rho: f64) -> (f64, f64) {
     let th = theta0 - rho / rb;
-    (-th.sin(), th.cos())
+    (-maths::sin(th), maths::cos(th))
 }
 
 /// Least distance from q to the flank sampled at `n` string lengths in [lo, hi], refined around
@@ -23,7 +24,7 @@ fn string_normal(rb: f64, theta0: f64, rho: f64) -> (f64, f64) {
 fn least_distance(q: (f64, f64), c: (f64, f64), rb: f64, theta0: f64, lo: f64, hi: f64, n: usize) -> (f64, f64) {
     let d = |rho: f64| {
         let p = string_point(c, rb, theta0, rho);
-        (q.0 - p.0).hypot(q.1 - p.1)
+        maths::hypot(q.0 - p.0, q.1 - p.1)
     };
     let step = (hi - lo) / n as f64;
     let best = (0..=n).map(|i| lo + step * i as f64).min_by(|a, b| d(*a).total_cmp(&d(*b))).unwrap();
@@ -74,7 +75,7 @@ fn corner_gap_agrees_with_a_brute_force_least_distance() {
         let cg = CornerGeometry::new(&geo, p.module, p.dedendum_coefficient, p.fillet_radius_coefficient);
         let al = p.pressure_angle;
         let a = geo.centre_distance;
-        let loa = a * al.sin();
+        let loa = a * maths::sin(al);
         let (rbp, rbg) = (geo.pinion.base, geo.gear.base);
         let tip_roll = |r_tip: f64, rb: f64| (r_tip * r_tip - rb * rb).sqrt();
         // The pinion flank of a pair at roll s: the string leaves the pinion base circle at -alpha

@@ -1,6 +1,7 @@
 //! docs/model.md §9 diagnostics on signals whose answers are known by hand.
 use geardyn::diagnostics::indicators::{difference, fm0, indicators, na4, regular, residual};
 use geardyn::diagnostics::*;
+use geardyn::maths;
 use std::f64::consts::PI;
 
 const N: usize = 1024;
@@ -16,12 +17,12 @@ fn noise(n: usize, seed: u64) -> Vec<f64> {
         s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     };
-    (0..n).map(|_| (-2.0 * u().ln()).sqrt() * (2.0 * PI * u()).cos()).collect()
+    (0..n).map(|_| (-2.0 * maths::ln(u())).sqrt() * maths::cos(2.0 * PI * u())).collect()
 }
 
 #[test]
 fn sine_moments() {
-    let x = wave(|t| 3.0 * (5.0 * t).sin());
+    let x = wave(|t| 3.0 * maths::sin(5.0 * t));
     assert!((rms(&x) - 3.0 / 2f64.sqrt()).abs() < 1e-12);
     assert!((kurtosis(&x) - 1.5).abs() < 1e-12);
     assert!((crest_factor(&x) - 2f64.sqrt()).abs() < 1e-12);
@@ -37,7 +38,7 @@ fn one_impulse_raises_kurtosis_and_crest_as_computed_by_hand() {
     let m4 = (1.0 - m).powi(4) + (N as f64 - 1.0) * m.powi(4);
     assert!((kurtosis(&x) - N as f64 * m4 / (m2 * m2)).abs() < 1e-9);
     // Sine plus one impulse: kurtosis far above the sine's 1.5, crest factor up.
-    let mut y = wave(|t| (49.0 * t).sin());
+    let mut y = wave(|t| maths::sin(49.0 * t));
     y[300] += 10.0;
     assert!(kurtosis(&y) > 20.0 && crest_factor(&y) > 8.0);
 }
@@ -53,37 +54,42 @@ fn gaussian_noise_has_kurtosis_three() {
 fn difference_signal_removes_shaft_orders_mesh_harmonics_and_two_sidebands() {
     let m = 49;
     let regular_part = wave(|t| {
-        2.0 * t.sin() + 0.5 * (7.0 * t).cos() + (49.0 * t).sin() + 0.3 * (98.0 * t).cos() + 0.2 * (50.0 * t).sin() + 0.1 * (47.0 * t).sin()
+        2.0 * maths::sin(t)
+            + 0.5 * maths::cos(7.0 * t)
+            + maths::sin(49.0 * t)
+            + 0.3 * maths::cos(98.0 * t)
+            + 0.2 * maths::sin(50.0 * t)
+            + 0.1 * maths::sin(47.0 * t)
     });
     let d = difference(&regular_part, m);
     assert!(rms(&d) < 1e-12, "all of it is removed: {}", rms(&d));
     // Order 20 is neither: it stays untouched.
-    let x = wave(|t| (49.0 * t).sin() + 0.25 * (20.0 * t).sin());
+    let x = wave(|t| maths::sin(49.0 * t) + 0.25 * maths::sin(20.0 * t));
     let d = difference(&x, m);
-    let expect = wave(|t| 0.25 * (20.0 * t).sin());
+    let expect = wave(|t| 0.25 * maths::sin(20.0 * t));
     assert!(d.iter().zip(&expect).all(|(a, b)| (a - b).abs() < 1e-12));
     // Order 52 = 49 + 3 survives the difference signal (two sidebands) but not... it is not regular.
-    let x = wave(|t| (52.0 * t).sin());
+    let x = wave(|t| maths::sin(52.0 * t));
     assert!((rms(&difference(&x, m)) - rms(&x)).abs() < 1e-12);
     assert!(rms(&regular(&x, m)) < 1e-12);
     // The residual keeps sidebands: 50 stays, 49 goes.
-    let x = wave(|t| (49.0 * t).sin() + (50.0 * t).sin());
+    let x = wave(|t| maths::sin(49.0 * t) + maths::sin(50.0 * t));
     let r = residual(&x, m);
     assert!((rms(&r) - 1.0 / 2f64.sqrt()).abs() < 1e-12);
 }
 
 #[test]
 fn fm0_of_a_pure_mesh_tone_is_two() {
-    let x = wave(|t| 4.0 * (49.0 * t).sin());
+    let x = wave(|t| 4.0 * maths::sin(49.0 * t));
     assert!((fm0(&x, 49) - 2.0).abs() < 1e-9); // peak-to-peak 2A over amplitude A
-    let x = wave(|t| (49.0 * t).sin() + (98.0 * t).sin());
+    let x = wave(|t| maths::sin(49.0 * t) + maths::sin(98.0 * t));
     let p2p = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - x.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!((fm0(&x, 49) - p2p / 2.0).abs() < 1e-9);
 }
 
 #[test]
 fn fm4_and_energy_ratio_flag_an_impulse_on_a_mesh_tone() {
-    let healthy = wave(|t| (49.0 * t).sin() + 0.3 * t.sin());
+    let healthy = wave(|t| maths::sin(49.0 * t) + 0.3 * maths::sin(t));
     let mut faulty = healthy.clone();
     faulty[500] += 3.0;
     let (h, f) = (indicators(&healthy, 49), indicators(&faulty, 49));
@@ -110,12 +116,12 @@ fn online_average_equals_the_batch_average_of_the_same_samples() {
     let (mut t, mut a) = (0.0, 0.0);
     let (mut times, mut angles, mut values) = (vec![], vec![], vec![]);
     for i in 0..60_000 {
-        let dt = 1e-5 * (1.0 + 0.3 * ((i as f64) * 0.37).sin());
+        let dt = 1e-5 * (1.0 + 0.3 * maths::sin((i as f64) * 0.37));
         t += dt;
-        a += dt * 80.0 * (1.0 + 0.05 * (t * 30.0).sin());
+        a += dt * 80.0 * (1.0 + 0.05 * maths::sin(t * 30.0));
         times.push(t);
         angles.push(a);
-        values.push((49.0 * a).sin() + 0.2 * (3.0 * a).cos() + if (a % (2.0 * PI)) < 0.01 { 1.0 } else { 0.0 });
+        values.push(maths::sin(49.0 * a) + 0.2 * maths::cos(3.0 * a) + if (a % (2.0 * PI)) < 0.01 { 1.0 } else { 0.0 });
     }
     let settle = 0.1;
     let start = angles[times.iter().position(|&x| x >= settle).unwrap()];
@@ -129,7 +135,7 @@ fn online_average_equals_the_batch_average_of_the_same_samples() {
     assert_eq!(online.average().unwrap(), batch, "bit for bit");
     // And the average recovers the angle-locked signal.
     let k = 3; // point index
-    let expect = (49.0 * 2.0 * PI * k as f64 / 512.0).sin() + 0.2 * (3.0 * 2.0 * PI * k as f64 / 512.0).cos();
+    let expect = maths::sin(49.0 * 2.0 * PI * k as f64 / 512.0) + 0.2 * maths::cos(3.0 * 2.0 * PI * k as f64 / 512.0);
     assert!((batch[k] - expect).abs() < 2e-3, "{} vs {expect}", batch[k]);
 }
 

@@ -1,4 +1,5 @@
 //! docs/model.md §5–6: balances of the dynamics, modal damping, robustness under extreme valid inputs.
+use geardyn::maths;
 use geardyn::model::system::NDOF;
 use geardyn::model::{ContactModel, Inputs, Parameters, Simulation};
 use nalgebra::DMatrix;
@@ -99,7 +100,7 @@ fn every_mode_has_the_damping_ratio() {
         let ev = a.complex_eigenvalues();
         assert_eq!(ev.len(), 2 * NDOF);
         for l in ev.iter() {
-            let ratio = -l.re / l.norm();
+            let ratio = -l.re / maths::hypot(l.re, l.im);
             assert!((ratio - zeta).abs() < 1e-6, "eigenvalue {l}: damping ratio {ratio}");
         }
     }

@@ -1,4 +1,5 @@
 //! docs/model.md §1: contact ratio of sets A and B, and the errors for impossible gear pairs.
+use geardyn::maths;
 use geardyn::model::{Geometry, Parameters};
 
 #[test]
@@ -14,10 +15,10 @@ fn contact_ratio_matches_the_textbook_formula() {
     // docs/model.md appendix A, written independently of Geometry: (sqrt(ra1^2-rb1^2)+sqrt(ra2^2-rb2^2)-a sin a)/(pi m cos a)
     let p = Parameters::set_a();
     let (m, al) = (p.module, p.pressure_angle);
-    let r = |z: f64| (m * z / 2.0 + m, m * z / 2.0 * al.cos());
+    let r = |z: f64| (m * z / 2.0 + m, m * z / 2.0 * maths::cos(al));
     let ((ra1, rb1), (ra2, rb2)) = (r(17.0), r(49.0));
-    let eps =
-        ((ra1 * ra1 - rb1 * rb1).sqrt() + (ra2 * ra2 - rb2 * rb2).sqrt() - m * 33.0 * al.sin()) / (std::f64::consts::PI * m * al.cos());
+    let eps = ((ra1 * ra1 - rb1 * rb1).sqrt() + (ra2 * ra2 - rb2 * rb2).sqrt() - m * 33.0 * maths::sin(al))
+        / (std::f64::consts::PI * m * maths::cos(al));
     let g = Geometry::new(&p).unwrap();
     assert!((g.contact_ratio - eps).abs() < 1e-12);
     // Roll distances of one contact point add to a sin(alpha) (docs/model.md §1).

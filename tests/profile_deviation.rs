@@ -1,5 +1,6 @@
 //! docs/model.md §3: the paper's model (profile_model = paper): seeded per-tooth deviations,
 //! their statistics, and the off switch.
+use geardyn::maths;
 use geardyn::model::profile_deviation::{GradeTolerances, ProfileDeviations, ToothProfile, UniformStream};
 use geardyn::model::{Parameters, ProfileModel};
 
@@ -86,7 +87,7 @@ fn per_tooth_parameters_match_nominal_and_scatter() {
     // The deviation itself: e(0) = f_f/2 sin(phi) + Err r(0); e(1) includes f_Ha.
     let d = paper(&Parameters::set_a());
     let t = &teeth(&d.pinion)[3];
-    let e0 = 0.5 * t.f_f * t.phase.sin() + t.err * t.roughness[0];
+    let e0 = 0.5 * t.f_f * maths::sin(t.phase) + t.err * t.roughness[0];
     assert!((t.deviation(0.0) - e0).abs() < 1e-18);
 }
 

@@ -1,4 +1,5 @@
 //! docs/model.md §4: the fault from exact involute geometry.
+use geardyn::maths;
 use geardyn::model::{Geometry, Parameters, ToothFault};
 
 fn fault(d_mm: f64) -> ToothFault {
@@ -48,7 +49,7 @@ fn four_mm_cut_past_the_active_flank_works() {
     let g = Geometry::new(&p).unwrap();
     // The cut's lower end lies below the gear's start of active profile (arc length from the pitch point).
     let rb = g.gear.base;
-    let t_pitch = p.pressure_angle.tan();
+    let t_pitch = maths::tan(p.pressure_angle);
     let t_low = (t_pitch * t_pitch - 2.0 * 2e-3 / rb).sqrt();
     assert!(rb * t_low < g.gear_roll(g.s_end), "the 4 mm cut must reach past the active flank");
     let f = ToothFault::new(&p, &g).unwrap().unwrap();
@@ -58,7 +59,7 @@ fn four_mm_cut_past_the_active_flank_works() {
     // The contact angle and the arm stay physical: the force line stays tangent to the pinion base circle.
     for (&psi, &arm) in f.contact_angle.values().iter().zip(f.gear_arm.values()) {
         assert!(psi > -0.2 && psi < 1.2, "psi {psi}");
-        assert!((arm - (g.centre_distance * psi.cos() - g.pinion.base)).abs() < 1e-15);
+        assert!((arm - (g.centre_distance * maths::cos(psi) - g.pinion.base)).abs() < 1e-15);
     }
 }
 

@@ -7,6 +7,7 @@
 //! NAME=VALUE are the FMU's parameters by their variable names (docs/variables.md), e.g.
 //! `seed=3 gear.grade=8 profile_model=paper gear.measured_file=my_gear.csv`.
 
+use geardyn::maths;
 use std::process::ExitCode;
 
 use fmi_layer::{start_file, CoSimulation, VarType};
@@ -71,7 +72,7 @@ fn gear_report(ins: &GearInspection, frame: &FlankFrame, grade: u32, flanks: &Ge
         .collect();
     let n = geardyn::model::inspection::TRACE_POINTS;
     let u: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
-    let cos = frame.pressure_angle.cos();
+    let cos = maths::cos(frame.pressure_angle);
     // Profile traces as a measuring machine plots them: each tooth's deviation less its position.
     let traces: Vec<Vec<f64>> = (0..flanks.teeth())
         .map(|k| u.iter().map(|&x| if on { flanks.deviation(k, x) - cos * ins.teeth[k].cumulative_pitch } else { 0.0 }).collect())

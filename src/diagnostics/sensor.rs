@@ -112,6 +112,7 @@ impl IntegratingSensor {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::maths;
 
     fn run(rate: f64, steps: &[f64], v: impl Fn(f64) -> f64) -> Vec<Sample> {
         let mut s = IntegratingSensor::new(rate, 0.0, 0.0, v(0.0));
@@ -126,7 +127,7 @@ mod tests {
     fn a_sample_is_the_mean_acceleration_over_its_period_whatever_the_step_grid() {
         // v = sin(w t): the mean of the acceleration over [a, b] is (sin(wb) - sin(wa)) / (b - a).
         let w = 2.0 * std::f64::consts::PI * 3000.0;
-        let v = |t: f64| (w * t).sin();
+        let v = |t: f64| maths::sin(w * t);
         let fine: Vec<f64> = (1..=1000).map(|k| k as f64 * 8e-6).collect();
         let coarse: Vec<f64> = (1..=200).map(|k| k as f64 * 4e-5).collect();
         let (a, b) = (run(25_000.0, &fine, v), run(25_000.0, &coarse, v));

@@ -14,6 +14,7 @@
 //! amplitude, the level; then per tooth its slope scatter, form scatter, position scatter and its
 //! `roughness_points` roughness values.
 
+use crate::maths;
 use std::f64::consts::PI;
 
 use super::gear_flanks::{FlankFrame, EVALUATION_RANGE};
@@ -144,7 +145,7 @@ impl ManufacturedGear {
 
     /// Eccentricity's displacement of tooth k's flank at u along the line of action, before the level.
     fn eccentric(&self, tooth: usize, u: f64) -> f64 {
-        self.eccentricity * (self.frame.rotation(tooth, u) + self.eccentricity_phase).sin()
+        self.eccentricity * maths::sin(self.frame.rotation(tooth, u) + self.eccentricity_phase)
     }
 
     /// The profile trace of tooth k at u: its deviation relative to its position at the reference
@@ -167,13 +168,13 @@ impl ManufacturedGear {
     /// Cumulative pitch deviation of tooth k: its flank's position at the reference circle,
     /// tangential, m.
     pub fn cumulative_pitch(&self, tooth: usize) -> f64 {
-        let ecc = self.eccentric(tooth, self.frame.reference_u) / self.frame.pressure_angle.cos();
+        let ecc = self.eccentric(tooth, self.frame.reference_u) / maths::cos(self.frame.pressure_angle);
         self.level * (self.teeth[tooth].position + ecc)
     }
 
     /// Deviation along the line of action: the profile trace plus the position, m.
     pub fn deviation(&self, tooth: usize, u: f64) -> f64 {
-        self.profile(tooth, u) + self.frame.pressure_angle.cos() * self.cumulative_pitch(tooth)
+        self.profile(tooth, u) + maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth)
     }
 
     /// Radial position of a ball probe in each gap (gap k between teeth k and k+1), m: the
@@ -189,8 +190,8 @@ impl ManufacturedGear {
             .map(|k| {
                 let next = &self.teeth[(k + 1) % z];
                 let theta = f.rotation(k, f.reference_u) + PI / z as f64;
-                let radial = self.eccentricity * (theta + self.eccentricity_phase - alpha).cos();
-                self.level * (radial - (next.position - self.teeth[k].position) / (2.0 * alpha.tan()))
+                let radial = self.eccentricity * maths::cos(theta + self.eccentricity_phase - alpha);
+                self.level * (radial - (next.position - self.teeth[k].position) / (2.0 * maths::tan(alpha)))
             })
             .collect()
     }

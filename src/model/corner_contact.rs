@@ -9,6 +9,7 @@
 //! normal. That normal is tangent to the flank gear's base circle, so the arm on the flank's gear is
 //! its base radius; the other arm is `a cos(psi) - r_b` (the line passes between the centres).
 
+use crate::maths;
 use std::f64::consts::PI;
 
 use super::geometry::{involute, GearRadii, Geometry};
@@ -89,7 +90,7 @@ pub struct CornerContact {
 /// Roll distance of the form circle: where the rack-generated involute of a gear starts (below it
 /// lies the fillet, which the corner model does not touch). Standard rack, no profile shift.
 pub fn form_roll(g: &GearRadii, pressure_angle: f64, module: f64, dedendum: f64, fillet: f64) -> f64 {
-    let (s, _) = pressure_angle.sin_cos();
+    let (s, _) = maths::sin_cos(pressure_angle);
     let rack_tip = (dedendum - fillet * (1.0 - s)) * module;
     (g.pitch * s - rack_tip / s).max(0.0)
 }
@@ -117,16 +118,16 @@ impl<'a> CornerGeometry<'a> {
         let g = &self.geo.gear;
         let t = ((g.tip / g.base).powi(2) - 1.0).sqrt();
         let gamma = (PI - self.geo.pressure_angle) + (self.geo.line_of_action() - s) / g.base;
-        let phi = gamma - (t - t.atan());
-        (self.geo.centre_distance + g.tip * phi.cos(), g.tip * phi.sin())
+        let phi = gamma - (t - maths::atan(t));
+        (self.geo.centre_distance + g.tip * maths::cos(phi), g.tip * maths::sin(phi))
     }
 
     /// Pinion tip corner, world frame, for the pair at pinion roll s.
     pub fn pinion_tip_corner(&self, s: f64) -> (f64, f64) {
         let p = &self.geo.pinion;
         let t = ((p.tip / p.base).powi(2) - 1.0).sqrt();
-        let phi = -self.geo.pressure_angle + s / p.base - (t - t.atan());
-        (p.tip * phi.cos(), p.tip * phi.sin())
+        let phi = -self.geo.pressure_angle + s / p.base - (t - maths::atan(t));
+        (p.tip * maths::cos(phi), p.tip * maths::sin(phi))
     }
 
     /// Before A: gear tip corner against the pinion flank. None where the touched point would lie
@@ -135,12 +136,12 @@ impl<'a> CornerGeometry<'a> {
         let geo = self.geo;
         let rbp = geo.pinion.base;
         let (x, y) = self.gear_tip_corner(s);
-        let r = x.hypot(y);
+        let r = maths::hypot(x, y);
         if r <= rbp {
             return None;
         }
         let t = ((r / rbp).powi(2) - 1.0).sqrt();
-        let beta0 = y.atan2(x) + involute((rbp / r).acos());
+        let beta0 = maths::atan2(y, x) + involute(maths::acos(rbp / r));
         let beta0_flank = -geo.pressure_angle + s / rbp;
         let gap = rbp * (beta0 - beta0_flank);
         let psi = t - beta0;
@@ -148,7 +149,7 @@ impl<'a> CornerGeometry<'a> {
         if flank_roll < self.form_pinion {
             return None;
         }
-        Some(CornerPoint { gap, contact_angle: psi, pinion_arm: rbp, gear_arm: geo.centre_distance * psi.cos() - rbp, flank_roll })
+        Some(CornerPoint { gap, contact_angle: psi, pinion_arm: rbp, gear_arm: geo.centre_distance * maths::cos(psi) - rbp, flank_roll })
     }
 
     /// After E: pinion tip corner against the gear flank.
@@ -157,12 +158,12 @@ impl<'a> CornerGeometry<'a> {
         let rbg = geo.gear.base;
         let (x, y) = self.pinion_tip_corner(s);
         let (dx, dy) = (x - geo.centre_distance, y);
-        let r = dx.hypot(dy);
+        let r = maths::hypot(dx, dy);
         if r <= rbg {
             return None;
         }
         let t = ((r / rbg).powi(2) - 1.0).sqrt();
-        let gamma_q = dy.atan2(dx) + involute((rbg / r).acos());
+        let gamma_q = maths::atan2(dy, dx) + involute(maths::acos(rbg / r));
         let gamma_flank = (PI - geo.pressure_angle) + (geo.line_of_action() - s) / rbg;
         // The gear flank leads the corner; the gear must fall back (gamma grow) to close the gap.
         let gap = rbg * (gamma_q - gamma_flank);
@@ -171,7 +172,7 @@ impl<'a> CornerGeometry<'a> {
         if flank_roll < self.form_gear {
             return None;
         }
-        Some(CornerPoint { gap, contact_angle: psi, pinion_arm: geo.centre_distance * psi.cos() - rbg, gear_arm: rbg, flank_roll })
+        Some(CornerPoint { gap, contact_angle: psi, pinion_arm: geo.centre_distance * maths::cos(psi) - rbg, gear_arm: rbg, flank_roll })
     }
 }
 
@@ -202,8 +203,10 @@ impl CornerContact {
             let pts: Vec<CornerPoint> =
                 xs.iter().map(|&s| f(s).or_else(|| f(s.clamp(from + REACH_STEP, to - REACH_STEP))).expect("inside the reach")).collect();
             // sin and cos are tabulated rather than the angle, so the step loop needs no sin_cos.
-            let rows =
-                pts.iter().map(|c| [c.gap.max(0.0), c.contact_angle.sin(), c.contact_angle.cos(), c.pinion_arm, c.gear_arm]).collect();
+            let rows = pts
+                .iter()
+                .map(|c| [c.gap.max(0.0), maths::sin(c.contact_angle), maths::cos(c.contact_angle), c.pinion_arm, c.gear_arm])
+                .collect();
             CornerSide {
                 from,
                 to,

@@ -1,6 +1,7 @@
 //! Gear geometry (docs/model.md §1): radii, path of contact, base pitch and contact ratio.
 
 use super::parameters::{ParameterError, Parameters};
+use crate::maths;
 use std::f64::consts::PI;
 
 /// Radii of one gear, m.
@@ -19,7 +20,7 @@ impl GearRadii {
         GearRadii {
             teeth: z,
             pitch,
-            base: pitch * p.pressure_angle.cos(),
+            base: pitch * maths::cos(p.pressure_angle),
             tip: pitch + p.addendum_coefficient * p.module,
             root: pitch - p.dedendum_coefficient * p.module,
         }
@@ -37,7 +38,7 @@ impl GearRadii {
 }
 
 pub fn involute(a: f64) -> f64 {
-    a.tan() - a
+    maths::tan(a) - a
 }
 
 /// Geometry of the pair. Roll distances are the pinion's unless named otherwise.
@@ -63,10 +64,10 @@ impl Geometry {
         let gear = GearRadii::new(p.gear.teeth, p);
         let alpha = p.pressure_angle;
         let a = p.module * (p.pinion.teeth + p.gear.teeth) as f64 / 2.0;
-        let loa = a * alpha.sin();
+        let loa = a * maths::sin(alpha);
         let s_start = loa - gear.roll_distance(gear.tip);
         let s_end = pinion.roll_distance(pinion.tip);
-        let base_pitch = PI * p.module * alpha.cos();
+        let base_pitch = PI * p.module * maths::cos(alpha);
         let length = s_end - s_start;
         let g = Geometry {
             pinion,
@@ -123,12 +124,12 @@ impl Geometry {
     fn raw_s_start(p: &Parameters) -> f64 {
         let gear = GearRadii::new(p.gear.teeth, p);
         let a = p.module * (p.pinion.teeth + p.gear.teeth) as f64 / 2.0;
-        a * p.pressure_angle.sin() - gear.roll_distance(gear.tip)
+        a * maths::sin(p.pressure_angle) - gear.roll_distance(gear.tip)
     }
 
     /// Length of the line of action between the base-circle tangent points, a sin(alpha).
     pub fn line_of_action(&self) -> f64 {
-        self.centre_distance * self.pressure_angle.sin()
+        self.centre_distance * maths::sin(self.pressure_angle)
     }
 
     /// Gear roll distance of the contact point at pinion roll distance s.

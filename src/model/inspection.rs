@@ -18,6 +18,7 @@
 //! gear's class is its worst element's. The composite values are reported but do not classify: the
 //! standard gives them in an informative annex.
 
+use crate::maths;
 use std::f64::consts::PI;
 
 use serde::Serialize;
@@ -179,7 +180,7 @@ pub fn profile_form(f: impl Fn(f64) -> f64) -> f64 {
 /// The inspection of a gear of `teeth` teeth whose tooth k deviates by `deviation(k, u)` along the
 /// line of action (position included), with optional ball-probe readings per gap.
 pub fn inspect(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) -> f64, runout: Option<&[f64]>) -> GearInspection {
-    let cos = frame.pressure_angle.cos();
+    let cos = maths::cos(frame.pressure_angle);
     let pitch: Vec<f64> = (0..teeth).map(|k| deviation(k, frame.reference_u) / cos).collect();
     let tooth: Vec<ToothInspection> = (0..teeth)
         .map(|k| {
@@ -232,7 +233,7 @@ pub fn leading(x: f64, pitch: f64, length: f64, deviation: impl Fn(i64, f64) -> 
 /// one revolution, tangential at the reference circle.
 fn composite_trace(frame: &FlankFrame, teeth: usize, deviation: &impl Fn(usize, f64) -> f64) -> Vec<f64> {
     let pb = 2.0 * PI * frame.base_radius / teeth as f64;
-    let cos = frame.pressure_angle.cos();
+    let cos = maths::cos(frame.pressure_angle);
     (0..teeth * COMPOSITE_POINTS)
         .map(|i| {
             let x = pb * i as f64 / COMPOSITE_POINTS as f64;

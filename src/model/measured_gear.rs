@@ -16,6 +16,7 @@
 //! Teeth are numbered in the order they enter the mesh. Every tooth needs a trace covering at least
 //! the evaluation range (the active flank from its start less the tip's 5 %) and one pitch value.
 
+use crate::maths;
 use std::fmt;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -203,14 +204,14 @@ impl MeasuredGear {
 
     /// Deviation along the line of action: the trace plus the position, m.
     pub fn deviation(&self, tooth: usize, u: f64) -> f64 {
-        self.profile(tooth, u) + self.frame.pressure_angle.cos() * self.teeth[tooth].cumulative_pitch
+        self.profile(tooth, u) + maths::cos(self.frame.pressure_angle) * self.teeth[tooth].cumulative_pitch
     }
 
     /// The deviation at the trace's own points when they are the table's uniform grid over the
     /// active flank: the table then holds the file's values as they stand.
     pub fn uniform_values(&self, tooth: usize) -> Option<Vec<f64>> {
         let t = &self.teeth[tooth];
-        let cos = self.frame.pressure_angle.cos();
+        let cos = maths::cos(self.frame.pressure_angle);
         is_uniform(&t.u).then(|| t.trace.iter().map(|y| y + cos * t.cumulative_pitch).collect())
     }
 }

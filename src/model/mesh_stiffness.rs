@@ -5,6 +5,7 @@
 use super::geometry::{involute, GearRadii, Geometry};
 use super::parameters::Parameters;
 use super::table::{gauss_legendre, integrate, UniformTable};
+use crate::maths;
 
 /// Material and face width, the part of the parameters the compliance integrals need.
 #[derive(Clone, Copy, Debug)]
@@ -63,9 +64,9 @@ impl Tooth {
     fn root_half_angle(&self) -> f64 {
         let r = &self.radii;
         if r.root >= r.base {
-            self.alpha2 - involute((r.base / r.root).acos())
+            self.alpha2 - involute(maths::acos(r.base / r.root))
         } else {
-            (r.base * self.alpha2.sin() / r.root).asin()
+            maths::asin(r.base * maths::sin(self.alpha2) / r.root)
         }
     }
 
@@ -75,27 +76,27 @@ impl Tooth {
         let r = &self.radii;
         let a2 = self.alpha2;
         let a1 = s / r.base - a2;
-        let (c1, s1) = (a1.cos(), a1.sin());
+        let (c1, s1) = (maths::cos(a1), maths::sin(a1));
         let upper = if r.root >= r.base { a2 - ((r.root / r.base).powi(2) - 1.0).sqrt() } else { a2 };
-        let g = |a: f64| a.sin() + (a2 - a) * a.cos();
+        let g = |a: f64| maths::sin(a) + (a2 - a) * maths::cos(a);
         let panels = 8;
         let bending = integrate(&self.rule, panels, -a1, upper, |a| {
-            let t = 1.0 + c1 * ((a2 - a) * a.sin() - a.cos());
-            3.0 * t * t * (a2 - a) * a.cos() / (2.0 * e * w * g(a).powi(3))
+            let t = 1.0 + c1 * ((a2 - a) * maths::sin(a) - maths::cos(a));
+            3.0 * t * t * (a2 - a) * maths::cos(a) / (2.0 * e * w * g(a).powi(3))
         });
-        let shear = integrate(&self.rule, panels, -a1, upper, |a| 1.2 * (1.0 + nu) * (a2 - a) * a.cos() * c1 * c1 / (e * w * g(a)));
-        let axial = integrate(&self.rule, panels, -a1, upper, |a| (a2 - a) * a.cos() * s1 * s1 / (2.0 * e * w * g(a)));
+        let shear = integrate(&self.rule, panels, -a1, upper, |a| 1.2 * (1.0 + nu) * (a2 - a) * maths::cos(a) * c1 * c1 / (e * w * g(a)));
+        let axial = integrate(&self.rule, panels, -a1, upper, |a| (a2 - a) * maths::cos(a) * s1 * s1 / (2.0 * e * w * g(a)));
         let mut c = ToothCompliance { bending, shear, axial, fillet: 0.0 };
         if r.root < r.base {
             // Straight section between root and base circle, half-thickness h = r_b sin(alpha2).
             // docs/model.md appendix B writes the shear and axial terms as d1/(E L sin a2), which is not
             // dimensionless; the rectangular-section energy gives d1/(E L r_b sin a2).
-            let a3 = (r.base * a2.sin() / r.root).asin();
-            let d1 = r.base * a2.cos() - r.root * a3.cos();
-            let h = r.base * a2.sin();
-            let lo = 1.0 - (r.root / r.base) * c1 * a3.cos();
-            let hi = 1.0 - c1 * a2.cos();
-            c.bending += (lo.powi(3) - hi.powi(3)) / (2.0 * e * w * c1 * a2.sin().powi(3));
+            let a3 = maths::asin(r.base * maths::sin(a2) / r.root);
+            let d1 = r.base * maths::cos(a2) - r.root * maths::cos(a3);
+            let h = r.base * maths::sin(a2);
+            let lo = 1.0 - (r.root / r.base) * c1 * maths::cos(a3);
+            let hi = 1.0 - c1 * maths::cos(a2);
+            c.bending += (lo.powi(3) - hi.powi(3)) / (2.0 * e * w * c1 * maths::sin(a2).powi(3));
             c.shear += 1.2 * (1.0 + nu) * c1 * c1 * d1 / (e * w * h);
             c.axial += s1 * s1 * d1 / (2.0 * e * w * h);
         }
@@ -105,10 +106,10 @@ impl Tooth {
         let h_f = r.root / self.bore_radius;
         let x_c = r.base * ((a1 + a2) * s1 + c1);
         let y_c = r.base * ((a1 + a2) * c1 - s1);
-        let u_f = x_c - y_c * a1.tan() - r.root * theta_f.cos();
+        let u_f = x_c - y_c * maths::tan(a1) - r.root * maths::cos(theta_f);
         let q = u_f / s_f;
         let (l, m, p, qq) = (sainsot(0, theta_f, h_f), sainsot(1, theta_f, h_f), sainsot(2, theta_f, h_f), sainsot(3, theta_f, h_f));
-        c.fillet = c1 * c1 / (e * w) * (l * q * q + m * q + p * (1.0 + qq * a1.tan().powi(2)));
+        c.fillet = c1 * c1 / (e * w) * (l * q * q + m * q + p * (1.0 + qq * maths::tan(a1).powi(2)));
         c
     }
 }

@@ -3,6 +3,8 @@
 //! to the parabola's term s (s - 1). The coefficients depend only on h, so they are computed once
 //! per step length.
 
+use crate::maths;
+
 /// `q(h) = a[0][0] q + a[0][1] v + b0[0] f0 + b1[0] f1`, and the same with row 1 for v(h).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StepCoefficients {
@@ -30,7 +32,7 @@ fn mul(x: &M4, y: &M4) -> M4 {
 /// from the norm without it, and for small omega h no squaring is needed.
 fn expm(a: &M4) -> M4 {
     let norm = a.iter().take(2).map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
-    let s = if norm > 0.25 { (norm / 0.25).log2().ceil() as i32 } else { 0 };
+    let s = if norm > 0.25 { maths::log2(norm / 0.25).ceil() as i32 } else { 0 };
     let scale = 0.5f64.powi(s);
     let mut x = [[0.0; 4]; 4];
     for i in 0..4 {
@@ -137,8 +139,8 @@ impl StepCoefficients {
     pub fn closed_form(omega: f64, zeta: f64, h: f64) -> Self {
         let sigma = zeta * omega;
         let wd = omega * (1.0 - zeta * zeta).sqrt();
-        let e = (-sigma * h).exp();
-        let (s, c) = (wd * h).sin_cos();
+        let e = maths::exp(-sigma * h);
+        let (s, c) = maths::sin_cos(wd * h);
         let a00 = e * (c + sigma / wd * s);
         let a01 = e * s / wd;
         let a10 = -e * omega * omega / wd * s;
@@ -207,8 +209,8 @@ mod tests {
                 let s = tau / h;
                 let f = s * (s - 1.0);
                 let t = h - tau;
-                let g = (-sigma * t).exp() * (wd * t).sin() / wd;
-                let gd = (-sigma * t).exp() * ((wd * t).cos() - sigma / wd * (wd * t).sin());
+                let g = maths::exp(-sigma * t) * maths::sin(wd * t) / wd;
+                let gd = maths::exp(-sigma * t) * (maths::cos(wd * t) - sigma / wd * maths::sin(wd * t));
                 let wt = if i == 0 || i == n {
                     1.0
                 } else if i % 2 == 1 {

@@ -5,6 +5,7 @@
 //! `seed_from_u64(seed)`; pinion teeth 0..z_p-1, then gear teeth 0..z_g-1; per tooth f_Ha, f_f, n,
 //! phi, then the `roughness_points` roughness values. Each u64 maps to [0, 1) as (x >> 11) * 2^-53.
 
+use crate::maths;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -103,7 +104,7 @@ impl ToothProfile {
 
     /// Deviation at normalised roll distance u in [0, 1], m (exact, not tabulated).
     pub fn deviation(&self, u: f64) -> f64 {
-        self.f_ha * u + 0.5 * self.f_f * (2.0 * PI * self.cycles * u + self.phase).sin() + self.err * self.roughness_at(u)
+        self.f_ha * u + 0.5 * self.f_f * maths::sin(2.0 * PI * self.cycles * u + self.phase) + self.err * self.roughness_at(u)
     }
 }
 

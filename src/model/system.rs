@@ -2,6 +2,7 @@
 //! brake's rotation; rotations are deviations from the rigid-body rotation the motor drives.
 //! Mass, stiffness (with the mean mesh stiffness), eigenmodes and modal damping.
 
+use crate::maths;
 use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen};
 
 use super::geometry::Geometry;
@@ -31,7 +32,7 @@ pub const BRAKE_ROT: usize = 12;
 /// centre: delta = r_bp phi_p - R_g phi_g + (x_p - x_g) sin psi + (y_p - y_g) cos psi.
 /// The mesh's generalised force on the DOFs is -F times this vector.
 pub fn mesh_direction(psi: f64, pinion_base: f64, gear_arm: f64) -> Vec13 {
-    let (s, c) = psi.sin_cos();
+    let (s, c) = maths::sin_cos(psi);
     mesh_direction_sc(s, c, pinion_base, gear_arm)
 }
 

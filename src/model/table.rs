@@ -1,6 +1,8 @@
 //! A function tabulated once on a uniform grid and interpolated linearly: the physics tables of
 //! docs/model.md §2–4 are built at initialisation so the step loop does only lookups.
 
+use crate::maths;
+
 /// One function on a uniform grid: the one-column case of `UniformTableN`.
 #[derive(Clone, Debug)]
 pub struct UniformTable(UniformTableN<1>);
@@ -38,7 +40,7 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
     use std::f64::consts::PI;
     (0..n)
         .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut x = maths::cos(PI * (i as f64 + 0.75) / (n as f64 + 0.5));
             let mut dp = 0.0;
             for _ in 0..100 {
                 let (mut p0, mut p1) = (1.0, x);

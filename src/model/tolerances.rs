@@ -5,6 +5,8 @@
 //! The standard defines classes 1 to 11. GearDyn's grade runs 1 to 12 (the DIN 3962 range of the
 //! paper): class 12 follows the same formulas one step on, as ISO 1328-1:1995 defined it.
 
+use crate::maths;
+
 /// Allowable values of one gear's flank deviations, m.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct FlankTolerances {
@@ -56,7 +58,7 @@ impl FlankTolerances {
         FlankTolerances {
             single_pitch: t(f_p),
             cumulative_pitch: t(big_f_p),
-            profile_total: t(f_h.hypot(f_f)),
+            profile_total: t(maths::hypot(f_h, f_f)),
             profile_form: t(f_f),
             profile_slope: t(f_h),
             // Annex E.4: F_rT = 0.9 F_pT.

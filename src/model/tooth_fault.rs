@@ -12,6 +12,7 @@
 use super::geometry::{involute, Geometry};
 use super::parameters::{ParameterError, Parameters};
 use super::table::UniformTable;
+use crate::maths;
 use std::f64::consts::PI;
 
 /// Grid of the fault tables over the path of contact (about 3 um of roll distance on set A).
@@ -46,7 +47,7 @@ struct P2 {
 
 impl P2 {
     fn dist(self, o: P2) -> f64 {
-        (self.x - o.x).hypot(self.y - o.y)
+        maths::hypot(self.x - o.x, self.y - o.y)
     }
 }
 
@@ -65,8 +66,8 @@ struct NotchedFlank {
 
 fn flank_point(r_b: f64, t: f64) -> P2 {
     let r = r_b * (1.0 + t * t).sqrt();
-    let g = -(t - t.atan());
-    P2 { x: r * g.cos(), y: r * g.sin() }
+    let g = -(t - maths::atan(t));
+    P2 { x: r * maths::cos(g), y: r * maths::sin(g) }
 }
 
 impl ToothFault {
@@ -90,7 +91,7 @@ impl ToothFault {
         let t_lo = ((g.root.max(rb) / rb).powi(2) - 1.0).sqrt();
         let t_tip = ((g.tip / rb).powi(2) - 1.0).sqrt();
         // Centre: the pitch point moved along the flank by an arc length (r_b t^2 / 2 is the arc).
-        let t_pitch = geo.pressure_angle.tan();
+        let t_pitch = maths::tan(geo.pressure_angle);
         let tc2 = t_pitch * t_pitch + 2.0 * p.fault_center_offset / rb;
         let arc_lo = rb * t_lo * t_lo / 2.0 - rb * t_pitch * t_pitch / 2.0;
         let arc_hi = rb * t_tip * t_tip / 2.0 - rb * t_pitch * t_pitch / 2.0;
@@ -105,7 +106,7 @@ impl ToothFault {
         let tc = tc2.sqrt();
         let pc = flank_point(rb, tc);
         // Outward normal (out of the material, toward the pinion): from the tangent point to the flank point.
-        let tang = P2 { x: rb * (-tc).cos(), y: rb * (-tc).sin() };
+        let tang = P2 { x: rb * maths::cos(-tc), y: rb * maths::sin(-tc) };
         let len = pc.dist(tang);
         let n_out = P2 { x: (pc.x - tang.x) / len, y: (pc.y - tang.y) / len };
         let radius = d / 2.0;
@@ -132,14 +133,14 @@ impl ToothFault {
             let gamma0 = (PI - alpha) + s_g / rb;
             let beta0_flank = -alpha + s / rbp;
             let advance = |q: P2| -> Option<(f64, f64)> {
-                let (c, sn) = (gamma0.cos(), gamma0.sin());
+                let (c, sn) = (maths::cos(gamma0), maths::sin(gamma0));
                 let x = a + c * q.x - sn * q.y;
                 let y = sn * q.x + c * q.y;
-                let r = x.hypot(y);
+                let r = maths::hypot(x, y);
                 if r < r_min || r > r_max {
                     return None;
                 }
-                let beta0 = y.atan2(x) + involute((rbp / r).acos());
+                let beta0 = maths::atan2(y, x) + involute(maths::acos(rbp / r));
                 let t = ((r / rbp).powi(2) - 1.0).sqrt();
                 Some((rbp * (beta0 - beta0_flank), t - beta0))
             };
@@ -153,7 +154,7 @@ impl ToothFault {
             lo = lo.min(s - ds);
             hi = hi.max(s + ds);
         }
-        let arm: Vec<f64> = ang.iter().map(|&psi| a * psi.cos() - rbp).collect();
+        let arm: Vec<f64> = ang.iter().map(|&psi| a * maths::cos(psi) - rbp).collect();
         Ok(Some(ToothFault {
             tooth: p.fault_tooth,
             displacement_error: UniformTable::from_values(geo.s_start, geo.s_end, err),
@@ -197,7 +198,7 @@ impl NotchedFlank {
         let inside = |t: f64| flank_point(rb, t).dist(centre) < radius;
         let mut candidates = Vec::new();
         let mut arc_param = Vec::new();
-        let angle_of = |q: P2| (q.y - centre.y).atan2(q.x - centre.x);
+        let angle_of = |q: P2| maths::atan2(q.y - centre.y, q.x - centre.x);
         // Cut edges: where the circle crosses the ideal flank, found by bisection from the centre out.
         for end in [t_lo, t_tip] {
             if inside(end) {
@@ -219,7 +220,7 @@ impl NotchedFlank {
         // The arc inside the tooth: behind the ideal flank, inside the tip circle, above the root.
         for k in 0..ARC_SAMPLES {
             let tau = -PI + 2.0 * PI * (k as f64 + 0.5) / ARC_SAMPLES as f64;
-            let q = P2 { x: centre.x + radius * tau.cos(), y: centre.y + radius * tau.sin() };
+            let q = P2 { x: centre.x + radius * maths::cos(tau), y: centre.y + radius * maths::sin(tau) };
             if Self::in_tooth(rb, root, tip, q) {
                 candidates.push(q);
                 arc_param.push(tau);
@@ -229,12 +230,12 @@ impl NotchedFlank {
     }
 
     fn in_tooth(rb: f64, root: f64, tip: f64, q: P2) -> bool {
-        let r = q.x.hypot(q.y);
+        let r = maths::hypot(q.x, q.y);
         if r > tip || r < root {
             return false;
         }
-        let gamma = q.y.atan2(q.x);
-        let flank_gamma = if r > rb { -involute((rb / r).acos()) } else { 0.0 };
+        let gamma = maths::atan2(q.y, q.x);
+        let flank_gamma = if r > rb { -involute(maths::acos(rb / r)) } else { 0.0 };
         gamma < flank_gamma
     }
 
@@ -250,7 +251,7 @@ impl NotchedFlank {
             }
         }
         let (mut dist, mut psi, i) = best?;
-        let on_arc = |tau: f64| P2 { x: self.centre.x + self.radius * tau.cos(), y: self.centre.y + self.radius * tau.sin() };
+        let on_arc = |tau: f64| P2 { x: self.centre.x + self.radius * maths::cos(tau), y: self.centre.y + self.radius * maths::sin(tau) };
         // Points of the circle outside the tooth are air, not flank: they never touch.
         let (rb, root, tip) = self.radii;
         let eval = |tau: f64| {

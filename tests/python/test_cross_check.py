@@ -72,12 +72,16 @@ def test_references_equal_the_committed_ones_byte_for_byte(tree, case):
 @pytest.mark.parametrize("release", sorted(xc.LEGACY))
 def test_earlier_releases_references_are_reproduced_with_their_solver_settings(tree, case, release, tmp_path):
     # 0.1.0 stepped at second order with 2.5 us: solver.order = 2 and that step give its
-    # references back byte for byte, so a regression suite pinned to it keeps passing.
+    # references back, so a regression suite pinned to it keeps passing. Up to 0.5.0 byte for
+    # byte; 0.5.0's own maths (src/maths.rs) moved the last bits, so now to LEGACY_TOLERANCE.
     fresh = xc.legacy_reference(case, release, tmp_path)
     committed = xc.REFERENCE_DIR / release / f"{case}_ref.csv"
-    assert filecmp.cmp(fresh, committed, shallow=False), f"{case}: {release}'s reference is no longer reproduced with {xc.LEGACY[release]}"
+    share, name = xc.largest_deviation(committed, fresh)
+    assert share < xc.LEGACY_TOLERANCE, f"{case}: {release}'s reference is no longer reproduced with {xc.LEGACY[release]}: {name} off by {share:.2e} of its scale"
+    assert xc.validate(fresh, committed) is None
     # And the current default is another trajectory: the settings are what reproduces them.
-    assert not filecmp.cmp(case_dir(tree[0], case) / f"{case}_ref.csv", committed, shallow=False)
+    if release != "0.4.0":
+        assert xc.largest_deviation(committed, case_dir(tree[0], case) / f"{case}_ref.csv")[0] > 1e3 * xc.LEGACY_TOLERANCE
 
 
 def test_the_guards_bite(tmp_path):

@@ -2,6 +2,7 @@
 //! and offsets (docs/model.md §5), their participation in the modes, and reports of them.
 
 use super::*;
+use crate::maths;
 
 /// A contact normal: its angle psi to the pitch-circle tangent (as sin and cos) and its arms
 /// about both centres.
@@ -15,7 +16,7 @@ pub struct Normal {
 
 impl Normal {
     pub(super) fn from_angle(psi: f64, pinion_arm: f64, gear_arm: f64) -> Self {
-        let (sin, cos) = psi.sin_cos();
+        let (sin, cos) = maths::sin_cos(psi);
         Normal { sin, cos, pinion_arm, gear_arm }
     }
     pub(super) fn direction(&self) -> Vec13 {

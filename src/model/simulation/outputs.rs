@@ -2,6 +2,7 @@
 //! the sensor signal and every output of the FMU.
 
 use super::*;
+use crate::maths;
 
 impl Simulation {
     /// Physical displacement of a DOF from the modal state.
@@ -71,9 +72,9 @@ impl Simulation {
         let contact_angle = if fx == 0.0 && fy == 0.0 {
             alpha
         } else if fy >= 0.0 {
-            fx.atan2(fy)
+            maths::atan2(fx, fy)
         } else {
-            (-fx).atan2(-fy)
+            maths::atan2(-fx, -fy)
         };
         Outputs {
             time: st.time,

@@ -127,7 +127,7 @@ mod tests {
             b.step(dt, 87.0);
             if k % 100 == 0 {
                 let n = k / 100;
-                let expected = set * (1.0 - (-(n as f64)).exp());
+                let expected = set * (1.0 - libm::exp(-(n as f64)));
                 assert!((b.state.torque - expected).abs() < 1e-6 * set, "after {n} tau: {} vs {expected}", b.state.torque);
             }
         }
