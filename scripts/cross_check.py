@@ -11,8 +11,13 @@ It writes, for every case of CASES:
         <Case>_ref.csv    the reference outputs (fmpy run of <Case>.fmu)
         ReadMe.md, LICENSE.txt
     results/2.0/cs/linux64/<importer>/<importer version>/GearDyn/<version>/<Case>/
-        <Case>_out.csv, passed   for the importers FMPy and fmi-rs
-and checks the whole tree with fmpy.cross_check.validate_vendor_repo. --update-references copies
+        <Case>_out.csv, passed   for the importers FMPy, fmi-rs and the C harness
+and, for each other platform whose binary GearDyn.fmu carries and this machine can run (win64
+under Wine, aarch64-linux under qemu-user: scripts/c_harness.py), the same case folder under
+fmus/2.0/cs/<platform>/ and the C harness's result under results/2.0/cs/<platform>/, which must
+equal linux64's byte for byte. It checks the whole tree with fmpy.cross_check.validate_vendor_repo
+(whose platform list stops at FMI 2.0's names: the aarch64-linux folders are checked with its
+per-folder checks). --update-references copies
 every _ref.csv to tests/reference/ (after an intended change of behaviour; say why in the commit).
 tests/reference/<release>/ keeps the references of earlier releases, which the current build
 reproduces with that release's settings (LEGACY).
@@ -26,6 +31,9 @@ import subprocess
 import sys
 
 import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import c_harness  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 REFERENCE_DIR = ROOT / "tests" / "reference"
@@ -135,6 +143,43 @@ def legacy_reference(case, release, out_dir):
     return ref
 
 
+HARNESS = ("C-harness", "1.0")
+# The platforms whose cases the C harness runs here, beside linux64 (darwin64 cannot run here).
+EMULATED = c_harness.EMULATED
+
+
+def run_harness(platform, case_dir, case, inputs, out_csv, work):
+    """The case through the C harness on a platform (under Wine or qemu-user beyond linux64)."""
+    fmu = case_dir / f"{case}.fmu"
+    unpacked = work / f"{case}-{platform}"
+    lib, guid, resources = c_harness.extract(fmu, platform, unpacked)
+    md = (unpacked / "modelDescription.xml").read_text()
+    lines = []
+    for name in OUTPUTS:
+        m = re.search(rf'<ScalarVariable name="{re.escape(name)}" valueReference="(\d+)"[^>]*>\s*<(\w+)', md)
+        lines.append(f"output {name} {m.group(1)} {'I' if m.group(2) in ('Integer', 'Enumeration') else 'R'}")
+    for name in (inputs[0] if inputs else []):
+        m = re.search(rf'<ScalarVariable name="{re.escape(name)}" valueReference="(\d+)"', md)
+        lines.append(f"input {name} {m.group(1)}")
+    vars_file = unpacked / "vars.txt"
+    vars_file.write_text("\n".join(lines) + "\n")
+    inp = case_dir / f"{case}_in.csv"
+    host = lambda p: c_harness.host_path(platform, p)  # noqa: E731
+    args = ["case", c_harness.resource_uri(platform, resources), host(case_dir / f"{case}_ref.opt"),
+            host(inp) if inp.exists() else "-", host(vars_file), host(out_csv)]
+    rc, text = c_harness.run(platform, lib, guid, args)
+    if rc != 0:
+        raise RuntimeError(f"{case} on {platform}: the C harness failed ({rc}): {text[-2000:]}")
+
+
+def platforms_in(fmu):
+    """The binaries/ folders of an FMU."""
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as z:
+        return sorted({n.split("/")[1] for n in z.namelist() if n.startswith("binaries/") and n.count("/") >= 2})
+
+
 def run_fmi_rs(case_dir, out_csv):
     subprocess.run([str(ROOT / "target" / "release" / "examples" / "cross_check_fmi_rs"), str(case_dir), str(out_csv)],
                    cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
@@ -199,12 +244,20 @@ def build_tree(out, update_references=False, quiet=False):
     say = (lambda *a: None) if quiet else print
     # Build once, then call the binaries: cargo would rebuild between differently featured targets.
     subprocess.run(["cargo", "build", "--release", "-q", "--example", "cross_check_fmi_rs"], cwd=ROOT, check=True)
-    subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-build"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    # The platforms GearDyn.fmu carries now (fmu-build --platforms), built again if out of date.
+    main_fmu = ROOT / "target" / "fmu" / "GearDyn.fmu"
+    built = ",".join(platforms_in(main_fmu)) if main_fmu.exists() else "linux64"
+    subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-build", "--", "--platforms", built], cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL)
     set_b = json.loads(SET_B.read_text())
     if out.exists():
         shutil.rmtree(out)
     v = version()
-    importers = {("FMPy", fmpy.__version__), ("fmi-rs", fmi_rs_version())}
+    importers = {("FMPy", fmpy.__version__), ("fmi-rs", fmi_rs_version()), HARNESS}
+    carried = platforms_in(main_fmu)
+    others = [p for p in EMULATED if p in carried and c_harness.available(p) is None]
+    work = out / ".work"
+    work.mkdir(parents=True, exist_ok=True)
     for case, (start, inputs) in cases(set_b).items():
         case_dir = out / "fmus" / "2.0" / "cs" / "linux64" / "GearDyn" / v / case
         case_dir.mkdir(parents=True)
@@ -228,15 +281,40 @@ def build_tree(out, update_references=False, quiet=False):
             res = res_dir / f"{case}_out.csv"
             if importer == "FMPy":
                 write_csv(res, *run_fmpy(fmu, inputs))
-            else:
+            elif importer == "fmi-rs":
                 run_fmi_rs(case_dir, res)
+            else:
+                run_harness("linux64", case_dir, case, inputs, res, work)
             problem = validate(res, ref)
             (res_dir / ("passed" if problem is None else "failed")).write_text(problem or "")
             say(f"{case}: {importer} {iv}: {'passed' if problem is None else 'FAILED: ' + problem}")
+        for platform in others:
+            # The same case FMU (every platform's binary in it) and reference, and the harness's
+            # result on that platform, which must be linux64's bytes.
+            p_dir = out / "fmus" / "2.0" / "cs" / platform / "GearDyn" / v / case
+            shutil.copytree(case_dir, p_dir)
+            res_dir = out / "results" / "2.0" / "cs" / platform / HARNESS[0] / HARNESS[1] / "GearDyn" / v / case
+            res_dir.mkdir(parents=True)
+            res = res_dir / f"{case}_out.csv"
+            run_harness(platform, p_dir, case, inputs, res, work)
+            linux = out / "results" / "2.0" / "cs" / "linux64" / HARNESS[0] / HARNESS[1] / "GearDyn" / v / case / f"{case}_out.csv"
+            problem = validate(res, ref)
+            if problem is None and res.read_bytes() != linux.read_bytes():
+                problem = f"{platform}'s result differs from linux64's (largest deviation {largest_deviation(linux, res)})"
+            (res_dir / ("passed" if problem is None else "failed")).write_text(problem or "")
+            say(f"{case}: {HARNESS[0]} on {platform}: {'passed, byte-identical to linux64' if problem is None else 'FAILED: ' + problem}")
         if update_references:
             REFERENCE_DIR.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(ref, REFERENCE_DIR / ref.name)
+    shutil.rmtree(work)
     fmu_count, result_count, problems = validate_repo(str(out))
+    # validate_repo counts but skips platforms beyond FMI 2.0's names: its per-folder checks.
+    from fmpy.cross_check.validate_vendor_repo import validate_cross_check_result, validate_test_fmu
+
+    for d in sorted(out.glob("fmus/2.0/cs/aarch64-linux/*/*/*")):
+        problems += validate_test_fmu(str(d))
+    for d in sorted(out.glob("results/2.0/cs/aarch64-linux/*/*/*/*/*")):
+        problems += validate_cross_check_result(str(d))
     sizes = {p.name: p.stat().st_size for p in out.rglob("*") if p.is_file() and p.suffix in (".fmu", ".csv")}
     say(f"validate_vendor_repo: {len(problems)} problems in {fmu_count} FMUs and {result_count} results; "
         f"largest .fmu {max(s for n, s in sizes.items() if n.endswith('.fmu')) / 1e6:.2f} MB, "

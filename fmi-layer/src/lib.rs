@@ -18,6 +18,7 @@ pub mod panic;
 pub mod start_file;
 pub mod state;
 pub mod table;
+mod unload;
 
 pub use model::{enum_items, guid, Capabilities, CoSimulation, ModelError, ModelInfo};
 pub use table::{Causality, EnumType, Start, Unit, Value, Values, VarType, Variability, Variable, VariableTable};

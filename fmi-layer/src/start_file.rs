@@ -11,8 +11,13 @@ use std::path::PathBuf;
 pub const FILE: &str = "start_values.txt";
 
 /// The local path of a `file:` URI as FMI 2.0 passes fmuResourceLocation (`file:///p`, `file:/p`,
-/// with %XX escapes). None for another scheme.
+/// with %XX escapes). None for another scheme. On Windows, `file:///C:/d` names `C:/d`.
 pub fn uri_to_path(uri: &str) -> Option<PathBuf> {
+    uri_to_path_text(uri, cfg!(windows)).map(PathBuf::from)
+}
+
+/// `uri_to_path` for either kind of platform, so that both are tested on each.
+fn uri_to_path_text(uri: &str, windows: bool) -> Option<String> {
     let rest = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:"))?;
     // file://localhost/p and file:///p both name /p.
     let rest = rest.strip_prefix("localhost").unwrap_or(rest);
@@ -30,7 +35,13 @@ pub fn uri_to_path(uri: &str) -> Option<PathBuf> {
         out.push(bytes[i]);
         i += 1;
     }
-    Some(PathBuf::from(String::from_utf8(out).ok()?))
+    let path = String::from_utf8(out).ok()?;
+    // `/C:/d` (file:///C:/d, file:/C:/d) is a rooted path on Windows only without its slash.
+    let b = path.as_bytes();
+    if windows && b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':' {
+        return Some(path[1..].to_string());
+    }
+    Some(path)
 }
 
 /// Parse the text of a start-values file against the table; every value is checked as a set call
@@ -105,4 +116,29 @@ pub fn render(pairs: &[(&str, Value)]) -> String {
         s.push_str(&format!("{name} = {text}\n"));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::uri_to_path_text;
+
+    #[test]
+    fn file_uris_name_the_local_path_on_each_kind_of_platform() {
+        for (uri, unix, windows) in [
+            ("file:///tmp/a%20b/resources", "/tmp/a b/resources", "/tmp/a b/resources"),
+            ("file:/tmp/r", "/tmp/r", "/tmp/r"),
+            ("file://localhost/tmp/r", "/tmp/r", "/tmp/r"),
+            // What fmpy and Windows tools pass: a drive letter after the third slash.
+            (
+                "file:///C:/Users/x/AppData/Local/Temp/tmp1/resources",
+                "/C:/Users/x/AppData/Local/Temp/tmp1/resources",
+                "C:/Users/x/AppData/Local/Temp/tmp1/resources",
+            ),
+            ("file:/Z:/tmp/r", "/Z:/tmp/r", "Z:/tmp/r"),
+        ] {
+            assert_eq!(uri_to_path_text(uri, false).as_deref(), Some(unix), "{uri}");
+            assert_eq!(uri_to_path_text(uri, true).as_deref(), Some(windows), "{uri}");
+        }
+        assert_eq!(uri_to_path_text("http://example.org/r", true), None);
+    }
 }

@@ -1,8 +1,9 @@
 //! Builds each model's release cdylib and packs `target/fmu/GearDyn.fmu` and the rig's
-//! `Motor.fmu` and `Brake.fmu` (examples/rig): modelDescription.xml, binaries/linux64/<id>.so and
-//! documentation/index.html, with GearDyn's set B start values beside them as
+//! `Motor.fmu` and `Brake.fmu` (examples/rig): modelDescription.xml, binaries/<platform>/<id>.<ext>
+//! and documentation/index.html, with GearDyn's set B start values beside them as
 //! `target/fmu/GearDyn_setB.json`.
-//! Run: cargo run --release -p fmu-build
+//! Run: cargo run --release -p fmu-build [-- --platforms linux64,win64,aarch64-linux,darwin64|all]
+//! (default linux64, the fast build; a release packs all: platforms.rs, docs/platforms.md).
 //!
 //! A model crate is an rlib; its shared library is the same crate built with its `fmi-export`
 //! feature as a cdylib (`cargo rustc --crate-type cdylib`), so that this tool can link all three
@@ -18,10 +19,12 @@
 use std::collections::HashSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use quick_xml::events::Event;
 use quick_xml::Reader;
+
+mod platforms;
+use platforms::Platform;
 
 /// Parses the XML and checks what an importer relies on. Returns the number of variables.
 fn check_model_description(xml: &str) -> Result<usize, String> {
@@ -114,22 +117,16 @@ const MODELS: &[Model] = &[
     },
 ];
 
-/// Builds a model's release cdylib with its C exports (stripped: the release profile keeps no
-/// debug info) and returns it.
-fn build_binary(m: &Model) -> Result<Vec<u8>, String> {
-    let root = root();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("fmu-build: building the release cdylib of {}", m.identifier);
-    let status = Command::new(&cargo)
-        .args(["rustc", "--release", "--lib", "-q", "-p", m.package, "--features", "fmi-export", "--crate-type", "cdylib"])
-        .current_dir(&root)
-        .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo build of the {} cdylib failed", m.identifier));
-    }
-    let so = target_dir().join("release").join(format!("lib{}.so", m.package.replace('-', "_")));
-    std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))
+/// Builds a model's release cdylib with its C exports for each platform: (folder/file, bytes).
+fn build_binaries(m: &Model, platforms: &[Platform]) -> Result<Vec<(String, Vec<u8>)>, String> {
+    platforms
+        .iter()
+        .map(|&p| {
+            eprintln!("fmu-build: building the release cdylib of {} for {}", m.identifier, p.folder());
+            let bytes = platforms::build(&root(), &target_dir(), m.package, m.identifier, p)?;
+            Ok((format!("{}/{}", p.folder(), p.library(m.identifier)), bytes))
+        })
+        .collect()
 }
 
 fn target_dir() -> PathBuf {
@@ -142,17 +139,15 @@ fn pack(
     m: &Model,
     path: &Path,
     xml: &str,
-    binary: &[u8],
+    binaries: &[(String, Vec<u8>)],
     start_values: Option<&str>,
     resources: &[(String, Vec<u8>)],
 ) -> Result<usize, String> {
     let n = check_model_description(xml)?;
     let docs = (m.documentation)();
-    let mut entries: Vec<(String, &[u8])> = vec![
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{}.so", m.identifier), binary),
-        ("documentation/index.html".into(), docs.as_bytes()),
-    ];
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    entries.extend(binaries.iter().map(|(name, bytes)| (format!("binaries/{name}"), bytes.as_slice())));
+    entries.push(("documentation/index.html".into(), docs.as_bytes()));
     if let Some(text) = start_values {
         entries.push((format!("resources/{}", geardyn::fmi_layer::start_file::FILE), text.as_bytes()));
     }
@@ -176,7 +171,7 @@ fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
     Ok(())
 }
 
-fn run() -> Result<PathBuf, String> {
+fn run(platforms: &[Platform]) -> Result<PathBuf, String> {
     let xml = geardyn::fmu::model_description();
     let checked_in = root().join("modelDescription").join("modelDescription.xml");
     if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
@@ -188,11 +183,12 @@ fn run() -> Result<PathBuf, String> {
     let out_dir = target_dir().join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     for m in MODELS {
-        let binary = build_binary(m)?;
+        let binaries = build_binaries(m, platforms)?;
         let fmu_path = out_dir.join(format!("{}.fmu", m.identifier));
-        let n = pack(m, &fmu_path, &(m.model_description)(), &binary, None, &[])?;
+        let n = pack(m, &fmu_path, &(m.model_description)(), &binaries, None, &[])?;
         let size = std::fs::metadata(&fmu_path).map(|m| m.len()).unwrap_or(0);
-        eprintln!("fmu-build: {n} variables; wrote {} ({:.2} MB)", fmu_path.display(), size as f64 * 1e-6);
+        let each: Vec<String> = binaries.iter().map(|(name, b)| format!("{name} {:.2} MB", b.len() as f64 * 1e-6)).collect();
+        eprintln!("fmu-build: {n} variables; wrote {} ({:.2} MB: {})", fmu_path.display(), size as f64 * 1e-6, each.join(", "));
     }
     let set_b = out_dir.join("GearDyn_setB.json");
     std::fs::write(&set_b, geardyn::fmu::set_b_json()).map_err(|e| e.to_string())?;
@@ -229,13 +225,19 @@ fn case_fmu(out: &Path, start_values: &Path, resource_files: &[PathBuf]) -> Resu
     let parsed = start_file::parse(table, &text, &|t| geardyn::fmi_layer::enum_items::<GearDynFmu>(t))?;
     let pairs: Vec<(&str, geardyn::fmi_layer::Value)> = parsed.into_iter().map(|(i, v)| (table.vars()[i].name, v)).collect();
     let xml = geardyn::fmi_layer::fmi2::model_description_with::<GearDynFmu>(&pairs)?;
-    // The very binary of GearDyn.fmu, so every case runs the code the main FMU ships.
+    // The very binaries of GearDyn.fmu, every platform's, so every case runs the code the main
+    // FMU ships.
     let main = target_dir().join("fmu").join("GearDyn.fmu");
     let archive = std::fs::File::open(&main).map_err(|e| format!("{}: {e} (run fmu-build first)", main.display()))?;
     let mut zip = zip::ZipArchive::new(archive).map_err(|e| format!("{}: {e}", main.display()))?;
-    let mut binary = Vec::new();
-    std::io::Read::read_to_end(&mut zip.by_name("binaries/linux64/GearDyn.so").map_err(|e| e.to_string())?, &mut binary)
-        .map_err(|e| e.to_string())?;
+    let names: Vec<String> = zip.file_names().filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).map(String::from).collect();
+    let mut binaries = Vec::new();
+    for name in names {
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut zip.by_name(&name).map_err(|e| e.to_string())?, &mut bytes).map_err(|e| e.to_string())?;
+        binaries.push((name["binaries/".len()..].to_string(), bytes));
+    }
+    binaries.sort();
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     }
@@ -247,7 +249,7 @@ fn case_fmu(out: &Path, start_values: &Path, resource_files: &[PathBuf]) -> Resu
         }
         resources.push((name.to_string(), std::fs::read(file).map_err(|e| format!("--resource {}: {e}", file.display()))?));
     }
-    pack(&MODELS[0], out, &xml, &binary, Some(&start_file::render(&pairs)), &resources)?;
+    pack(&MODELS[0], out, &xml, &binaries, Some(&start_file::render(&pairs)), &resources)?;
     Ok(out.to_path_buf())
 }
 
@@ -271,7 +273,10 @@ fn main() {
             let resources: Vec<PathBuf> = args.windows(2).filter(|w| w[0] == "--resource").map(|w| PathBuf::from(&w[1])).collect();
             case_fmu(&out, &sv, &resources)
         }
-        (None, None) => run(),
+        (None, None) => match arg("--platforms") {
+            Some(list) => Platform::parse(&list.to_string_lossy()).and_then(|p| run(&p)),
+            None => run(&[Platform::Linux64]),
+        },
         _ => Err("--case-fmu OUT.fmu and --start-values FILE go together".into()),
     };
     match result {

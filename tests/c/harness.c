@@ -1,19 +1,92 @@
-/* A C importer of GearDyn's shared library, for valgrind and for reload and thread checks
- * (tests/python/test_c_harness.py runs it).
+/* A C importer of GearDyn's shared library, for valgrind, reload and thread checks, and for the
+ * cross-check cases on every platform: built natively, by mingw-w64 for Wine and by the aarch64
+ * cross gcc for qemu (tests/python/test_c_harness.py, tests/python/test_platforms.py).
  *
- *   harness LIB.so GUID lifecycle        one full life cycle; prints the last outputs
- *   harness LIB.so GUID reload N         N x (dlopen, life cycle, dlclose); prints RSS growth
- *   harness LIB.so GUID threads N        N threads run the life cycle at once; each result must
- *                                        equal the serial one bit for bit
+ *   harness LIB GUID lifecycle        one full life cycle; prints the last outputs
+ *   harness LIB GUID reload N         N x (load, life cycle, unload); prints the memory growth
+ *   harness LIB GUID threads N        N threads run the life cycle at once; each result must
+ *                                     equal the serial one bit for bit
+ *   harness LIB GUID case RESOURCES OPT IN VARS OUT
+ *                                     a cross-check case as fmpy's simulate_fmu runs it: the FMU's
+ *                                     defaults, StartTime/StopTime/StepSize/RelTol of OPT
+ *                                     (<case>_ref.opt), the input series IN (<case>_in.csv, or -)
+ *                                     interpolated as fmpy does, the outputs that VARS lists
+ *                                     ("output NAME VR R|I", "input NAME VR") written to OUT as CSV
+ *                                     with 17 significant digits, enough to name every double.
  *
  * The FMI 2.0 types are declared here as the standard's headers define them (all pointers and
- * ints), so the harness needs no headers of its own. */
-#include <dlfcn.h>
-#include <pthread.h>
+ * ints), so the harness needs no headers of its own. Build with -ffp-contract=off: the input
+ * interpolation must round as numpy's does, never fused. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
+
+#ifdef _WIN32
+#include <windows.h>
+typedef HMODULE Lib;
+static Lib lib_open(const char *path) { return LoadLibraryA(path); }
+static void *lib_sym(Lib lib, const char *name) { return (void *)GetProcAddress(lib, name); }
+static void lib_close(Lib lib) { FreeLibrary(lib); }
+static const char *lib_error(void) {
+    static char text[64];
+    snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
+    return text;
+}
+/* The bytes allocated on the process heap, where Rust's allocator takes its memory: a leak shows
+ * here whatever the working set does (Wine reports no private bytes). */
+static long memory_kib(void) {
+    HANDLE heap = GetProcessHeap();
+    PROCESS_HEAP_ENTRY e;
+    SIZE_T busy = 0;
+    e.lpData = NULL;
+    HeapLock(heap);
+    while (HeapWalk(heap, &e))
+        if (e.wFlags & PROCESS_HEAP_ENTRY_BUSY) busy += e.cbData;
+    HeapUnlock(heap);
+    return (long)(busy / 1024);
+}
+typedef HANDLE Thread;
+typedef struct { void *(*fn)(void *); void *arg; } ThreadStart;
+static DWORD WINAPI thread_trampoline(LPVOID p) {
+    ThreadStart *s = p;
+    s->fn(s->arg);
+    free(s);
+    return 0;
+}
+static void thread_start(Thread *t, void *(*fn)(void *), void *arg) {
+    ThreadStart *s = malloc(sizeof *s);
+    s->fn = fn;
+    s->arg = arg;
+    *t = CreateThread(NULL, 0, thread_trampoline, s, 0, NULL);
+}
+static void thread_join(Thread t) {
+    WaitForSingleObject(t, INFINITE);
+    CloseHandle(t);
+}
+#else
+#include <dlfcn.h>
+#include <pthread.h>
+typedef void *Lib;
+static Lib lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *lib_sym(Lib lib, const char *name) { return dlsym(lib, name); }
+static void lib_close(Lib lib) { dlclose(lib); }
+static const char *lib_error(void) { return dlerror(); }
+/* The resident set. */
+static long memory_kib(void) {
+    FILE *f = fopen("/proc/self/status", "r");
+    char line[256];
+    long kib = -1;
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, "VmRSS:", 6) == 0) kib = atol(line + 6);
+    if (f) fclose(f);
+    return kib;
+}
+typedef pthread_t Thread;
+static void thread_start(Thread *t, void *(*fn)(void *), void *arg) { pthread_create(t, NULL, fn, arg); }
+static void thread_join(Thread t) { pthread_join(t, NULL); }
+#endif
 
 typedef void *fmi2Component;
 typedef void *fmi2ComponentEnvironment;
@@ -41,7 +114,7 @@ typedef struct {
 } fmi2CallbackFunctions;
 
 typedef struct {
-    void *lib;
+    Lib lib;
     fmi2Component (*instantiate)(fmi2String, fmi2Type, fmi2String, fmi2String, const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
     void (*free_instance)(fmi2Component);
     fmi2Status (*setup)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
@@ -51,6 +124,7 @@ typedef struct {
     fmi2Status (*reset)(fmi2Component);
     fmi2Status (*set_real)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Real *);
     fmi2Status (*get_real)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Real *);
+    fmi2Status (*get_integer)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Integer *);
     fmi2Status (*do_step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     fmi2Status (*get_state)(fmi2Component, fmi2FMUstate *);
     fmi2Status (*set_state)(fmi2Component, fmi2FMUstate);
@@ -73,13 +147,13 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 }
 
 static int load(Api *api, const char *path) {
-    api->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    api->lib = lib_open(path);
     if (!api->lib) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
+        fprintf(stderr, "cannot load %s: %s\n", path, lib_error());
         return 0;
     }
 #define SYM(field, name)                                        \
-    *(void **)(&api->field) = dlsym(api->lib, name);            \
+    *(void **)(&api->field) = lib_sym(api->lib, name);          \
     if (!api->field) {                                          \
         fprintf(stderr, "missing symbol %s\n", name);           \
         return 0;                                               \
@@ -93,6 +167,7 @@ static int load(Api *api, const char *path) {
     SYM(reset, "fmi2Reset");
     SYM(set_real, "fmi2SetReal");
     SYM(get_real, "fmi2GetReal");
+    SYM(get_integer, "fmi2GetInteger");
     SYM(do_step, "fmi2DoStep");
     SYM(get_state, "fmi2GetFMUstate");
     SYM(set_state, "fmi2SetFMUstate");
@@ -154,16 +229,6 @@ static int life_cycle(const Api *api, const char *guid, const char *name, double
     return 0;
 }
 
-static long rss_kib(void) {
-    FILE *f = fopen("/proc/self/status", "r");
-    char line[256];
-    long kib = -1;
-    while (f && fgets(line, sizeof line, f))
-        if (strncmp(line, "VmRSS:", 6) == 0) kib = atol(line + 6);
-    if (f) fclose(f);
-    return kib;
-}
-
 typedef struct {
     const Api *api;
     const char *guid;
@@ -179,51 +244,246 @@ static void *thread_main(void *p) {
     return NULL;
 }
 
+
+/* ---- the cross-check case, as fmpy's simulate_fmu runs an FMI 2.0 Co-Simulation FMU ---- */
+
+enum { MAX_VARS = 64, MAX_ROWS = 4096, LINE = 8192 };
+
+typedef struct {
+    char name[128];
+    fmi2ValueReference vr;
+    int integer;
+} Var;
+
+/* math.isclose(a, b) with its default rel_tol = 1e-9, as fmpy compares times. */
+static int isclose(double a, double b) {
+    double m = fabs(a) > fabs(b) ? fabs(a) : fabs(b);
+    return a == b || fabs(a - b) <= 1e-9 * m;
+}
+
+static double opt_value(const char *path, const char *key) {
+    FILE *f = fopen(path, "r");
+    char line[256];
+    size_t n = strlen(key);
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, key, n) == 0 && line[n] == ',') {
+            fclose(f);
+            return strtod(line + n + 1, NULL);
+        }
+    if (f) fclose(f);
+    fprintf(stderr, "%s: no %s\n", path, key);
+    exit(2);
+}
+
+typedef struct {
+    int rows, cols; /* cols: the inputs, without time */
+    double t[MAX_ROWS];
+    double v[MAX_VARS][MAX_ROWS];
+    fmi2ValueReference vr[MAX_VARS];
+} Series;
+
+static int read_series(const char *path, const Var *inputs, int n_inputs, Series *s) {
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "cannot open %s\n", path);
+        return 0;
+    }
+    static char line[LINE];
+    if (!fgets(line, sizeof line, f)) return 0;
+    line[strcspn(line, "\r\n")] = 0;
+    s->cols = 0;
+    char *save = NULL, *tok = strtok_r(line, ",", &save); /* "time" */
+    while ((tok = strtok_r(NULL, ",", &save))) {
+        int found = 0;
+        for (int k = 0; k < n_inputs; k++)
+            if (strcmp(inputs[k].name, tok) == 0) {
+                s->vr[s->cols++] = inputs[k].vr;
+                found = 1;
+            }
+        if (!found) {
+            fprintf(stderr, "%s: %s is not an input\n", path, tok);
+            return 0;
+        }
+    }
+    s->rows = 0;
+    while (fgets(line, sizeof line, f) && s->rows < MAX_ROWS) {
+        char *p = line;
+        s->t[s->rows] = strtod(p, &p);
+        for (int c = 0; c < s->cols; c++) s->v[c][s->rows] = strtod(p + 1, &p);
+        s->rows++;
+    }
+    fclose(f);
+    return 1;
+}
+
+/* fmpy's Input.interpolate of a continuous input at `time`. */
+static double interpolate(const Series *s, int c, double time, int after_event) {
+    int n = s->rows, i0 = 0;
+    if (n < 2) return s->v[c][0];
+    while (i0 < n && s->t[i0] < time) i0++; /* numpy.searchsorted, side left */
+    if (i0 == 0) return s->v[c][0];
+    if (i0 == n) return s->v[c][n - 1];
+    if (isclose(time, s->t[i0]) && i0 < n - 1 && isclose(s->t[i0], s->t[i0 + 1])) {
+        if (after_event)
+            while (i0 < n - 1 && isclose(s->t[i0], s->t[i0 + 1])) i0++;
+        return s->v[c][i0];
+    }
+    i0 -= 1;
+    double t0 = s->t[i0], t1 = s->t[i0 + 1];
+    double w0 = (t1 - time) / (t1 - t0);
+    double w1 = 1 - w0;
+    return w0 * s->v[c][i0] + w1 * s->v[c][i0 + 1];
+}
+
+/* Input.nextEvent: the first time where two rows share a time, after `time`. */
+static double next_event(const Series *s, double time) {
+    for (int i = 0; i + 1 < s->rows; i++)
+        if (s->t[i] == s->t[i + 1] && s->t[i] > time && !isclose(s->t[i], time)) return s->t[i];
+    return INFINITY;
+}
+
+static int apply_inputs(const Api *api, fmi2Component c, const Series *s, double time, int after_event) {
+    if (!s) return 0;
+    double v[MAX_VARS];
+    for (int k = 0; k < s->cols; k++) v[k] = interpolate(s, k, time, after_event);
+    return api->set_real(c, s->vr, (size_t)s->cols, v);
+}
+
+static int record(FILE *out, const Api *api, fmi2Component c, double time, const Var *outs, int n) {
+    fprintf(out, "%.17g", time);
+    for (int k = 0; k < n; k++) {
+        if (outs[k].integer) {
+            fmi2Integer x;
+            if (api->get_integer(c, &outs[k].vr, 1, &x)) return 1;
+            fprintf(out, ",%d", x);
+        } else {
+            fmi2Real x;
+            if (api->get_real(c, &outs[k].vr, 1, &x)) return 1;
+            fprintf(out, ",%.17g", x);
+        }
+    }
+    fputc('\n', out);
+    return 0;
+}
+
+static int run_case(const Api *api, const char *guid, char **argv) {
+    const char *resources = argv[0], *opt = argv[1], *in = argv[2], *vars_file = argv[3], *out_file = argv[4];
+    static Var outs[MAX_VARS], ins[MAX_VARS];
+    int n_out = 0, n_in = 0;
+    FILE *vf = fopen(vars_file, "r");
+    char kind[16], type[4];
+    Var v;
+    while (vf && fscanf(vf, "%15s %127s %u", kind, v.name, &v.vr) == 3) {
+        v.integer = 0;
+        if (strcmp(kind, "output") == 0) {
+            if (fscanf(vf, "%3s", type) != 1) return 2;
+            v.integer = type[0] == 'I';
+            outs[n_out++] = v;
+        } else {
+            ins[n_in++] = v;
+        }
+    }
+    if (vf) fclose(vf);
+    static Series series;
+    Series *s = NULL;
+    if (strcmp(in, "-") != 0) {
+        if (!read_series(in, ins, n_in, &series)) return 2;
+        s = &series;
+    }
+    double start = opt_value(opt, "StartTime"), stop = opt_value(opt, "StopTime");
+    double interval = opt_value(opt, "StepSize"), tol = opt_value(opt, "RelTol");
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    fmi2Component c = api->instantiate("instance", 1, guid, resources, &cb, 0, 0);
+    if (!c) {
+        fprintf(stderr, "fmi2Instantiate failed\n");
+        return 1;
+    }
+    /* Binary mode: the same bytes on every platform (no CR before each LF on Windows). */
+    FILE *out = fopen(out_file, "wb");
+    if (!out) return 2;
+    fprintf(out, "time");
+    for (int k = 0; k < n_out; k++) fprintf(out, ",%s", outs[k].name);
+    fputc('\n', out);
+    double time = start;
+    CHECK(api->setup(c, 1, tol, time, 1, stop));
+    CHECK(api->enter_init(c));
+    CHECK(apply_inputs(api, c, s, time, 0));
+    CHECK(api->exit_init(c));
+    CHECK(record(out, api, c, time, outs, n_out));
+    for (long n_steps = 0;; n_steps++) {
+        if (time > stop || isclose(time, stop)) break;
+        double next = start + (double)(n_steps + 1) * interval;
+        double event = s ? next_event(s, time) : INFINITY;
+        /* The FMU can handle variable communication steps: an input event between two output
+         * points is a communication point of its own. */
+        if (next > event && !isclose(next, event)) next = event;
+        if (next > stop && !isclose(next, stop)) next = stop;
+        CHECK(apply_inputs(api, c, s, time, 1));
+        CHECK(api->do_step(c, time, next - time, 1));
+        time = next;
+        CHECK(record(out, api, c, time, outs, n_out));
+    }
+    fclose(out);
+    CHECK(api->terminate(c));
+    api->free_instance(c);
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 4) {
-        fprintf(stderr, "usage: harness LIB.so GUID lifecycle|reload N|threads N\n");
+        fprintf(stderr, "usage: harness LIB GUID lifecycle|reload N|threads N|case RESOURCES OPT IN VARS OUT\n");
         return 2;
     }
     const char *lib = argv[1], *guid = argv[2], *mode = argv[3];
     int n = argc > 4 ? atoi(argv[4]) : 1;
     Api api;
     double out[3];
+    if (strcmp(mode, "case") == 0) {
+        if (argc < 9) {
+            fprintf(stderr, "case needs RESOURCES OPT IN VARS OUT\n");
+            return 2;
+        }
+        if (!load(&api, lib)) return 1;
+        int rc = run_case(&api, guid, argv + 4);
+        lib_close(api.lib);
+        return rc;
+    }
     if (strcmp(mode, "lifecycle") == 0) {
         if (!load(&api, lib) || life_cycle(&api, guid, "c", out)) return 1;
         printf("outputs %a %a %a\n", out[0], out[1], out[2]);
-        dlclose(api.lib);
+        lib_close(api.lib);
         return 0;
     }
     if (strcmp(mode, "reload") == 0) {
         long first = -1;
         for (int k = 0; k < n; k++) {
             if (!load(&api, lib) || life_cycle(&api, guid, "c", out)) return 1;
-            dlclose(api.lib);
+            lib_close(api.lib);
             /* After a fifth of the cycles: the first ones raise malloc's high-water mark (the
              * build cache's tables come and go with each load) by up to ~100 KiB before it
              * levels off; a leak keeps growing. */
-            if (k == n / 5) first = rss_kib();
+            if (k == n / 5) first = memory_kib();
         }
-        printf("reload %d cycles: resident set grew by %ld KiB over the last %d\n", n, rss_kib() - first, n - 1 - n / 5);
+        printf("reload %d cycles: memory grew by %ld KiB over the last %d\n", n, memory_kib() - first, n - 1 - n / 5);
         return 0;
     }
     if (strcmp(mode, "threads") == 0) {
         if (!load(&api, lib) || life_cycle(&api, guid, "serial", out)) return 1;
         Job *jobs = calloc(n, sizeof *jobs);
-        pthread_t *ids = calloc(n, sizeof *ids);
+        Thread *ids = calloc(n, sizeof *ids);
         for (int k = 0; k < n; k++) {
             jobs[k] = (Job){&api, guid, {0}, 0};
-            pthread_create(&ids[k], NULL, thread_main, &jobs[k]);
+            thread_start(&ids[k], thread_main, &jobs[k]);
         }
         int bad = 0;
         for (int k = 0; k < n; k++) {
-            pthread_join(ids[k], NULL);
+            thread_join(ids[k]);
             bad |= jobs[k].rc != 0 || memcmp(jobs[k].out, out, sizeof out) != 0;
         }
         printf("threads %d: %s\n", n, bad ? "DIFFER from serial" : "bit-identical to serial");
         free(jobs);
         free(ids);
-        dlclose(api.lib);
+        lib_close(api.lib);
         return bad;
     }
     fprintf(stderr, "unknown mode %s\n", mode);

@@ -35,7 +35,8 @@ def result_dirs(out, case):
 def test_the_tree_passes_validate_vendor_repo(tree):
     out, fmus, results, problems = tree
     assert problems == []
-    assert (fmus, results) == (len(CASES), 2 * len(CASES))
+    # linux64's cases with three importers, and each emulated platform's with the C harness.
+    assert (fmus, results) == (len(CASES) * (1 + len(xc.EMULATED)), len(CASES) * (3 + len(xc.EMULATED)))
     for case in CASES:
         d = case_dir(out, case)
         for name in [f"{case}.fmu", f"{case}_ref.opt", f"{case}_ref.csv", "ReadMe.md", "LICENSE.txt"]:
@@ -45,16 +46,32 @@ def test_the_tree_passes_validate_vendor_repo(tree):
 
 
 @pytest.mark.parametrize("case", CASES)
-def test_both_importers_pass_and_agree_bit_for_bit(tree, case):
+def test_the_three_importers_pass_and_agree_bit_for_bit(tree, case):
     out = tree[0]
     dirs = result_dirs(out, case)
-    assert [d.parts[-5] for d in dirs] == ["FMPy", "fmi-rs"]
+    assert [d.parts[-5] for d in dirs] == ["C-harness", "FMPy", "fmi-rs"]
     ref = case_dir(out, case) / f"{case}_ref.csv"
     for d in dirs:
         assert (d / "passed").is_file(), (d / "failed").read_text() if (d / "failed").exists() else d
         assert xc.validate(d / f"{case}_out.csv", ref) is None
-    fmpy_out, fmi_rs_out = (d / f"{case}_out.csv" for d in dirs)
+    harness_out, fmpy_out, fmi_rs_out = (d / f"{case}_out.csv" for d in dirs)
     assert xc.same_values(fmpy_out, fmi_rs_out), f"{case}: fmpy and fmi-rs differ"
+    # The C harness reads the case's own files (_ref.opt, _in.csv) and steps as fmpy does.
+    assert xc.same_values(fmpy_out, harness_out), f"{case}: fmpy and the C harness differ"
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("platform", xc.EMULATED)
+def test_every_platform_gives_linux64s_bytes(tree, case, platform):
+    # win64 under Wine, aarch64-linux under qemu-user: the C harness's _out.csv of the same case
+    # is linux64's, byte for byte (17 significant digits name every double).
+    out = tree[0]
+    assert (out / "fmus" / "2.0" / "cs" / platform / "GearDyn" / xc.version() / case / f"{case}.fmu").is_file(), (
+        f"no {platform} case: target/fmu/GearDyn.fmu must carry binaries/{platform} (fmu-build --platforms all; scripts/setup.sh --cross)")
+    res = out / "results" / "2.0" / "cs" / platform / xc.HARNESS[0] / xc.HARNESS[1] / "GearDyn" / xc.version() / case
+    linux = out / "results" / "2.0" / "cs" / "linux64" / xc.HARNESS[0] / xc.HARNESS[1] / "GearDyn" / xc.version() / case
+    assert (res / "passed").is_file(), (res / "failed").read_text() if (res / "failed").exists() else res
+    assert (res / f"{case}_out.csv").read_bytes() == (linux / f"{case}_out.csv").read_bytes()
 
 
 @pytest.mark.parametrize("case", CASES)

@@ -16,8 +16,8 @@ macro_rules! export_fmi2 {
 
             type M = $model;
 
-            /// Runs when the library is unloaded (dlclose) or the process ends: frees the
-            /// model's globals and the panic hook, so reloading the FMU does not leak.
+            /// Runs when the library is unloaded (dlclose, FreeLibrary): frees the model's
+            /// globals and the panic hook, so reloading the FMU does not leak (unload.rs).
             extern "C" fn unload_globals() {
                 $crate::fmi2::instance::guarded((), || {
                     // SAFETY: the library is going away; no FMI call runs or follows.
@@ -26,9 +26,7 @@ macro_rules! export_fmi2 {
                 })
             }
 
-            #[used]
-            #[unsafe(link_section = ".fini_array")]
-            static UNLOAD_GLOBALS: extern "C" fn() = unload_globals;
+            $crate::on_unload!(unload_globals);
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {

@@ -1,0 +1,122 @@
+"""The C harness (tests/c/harness.c) on every platform GearDyn ships for: built natively, by
+mingw-w64 for win64 (run under Wine) and by the aarch64 cross gcc for aarch64-linux (run under
+qemu-user). scripts/cross_check.py and the tests use it.
+
+    .venv/bin/python scripts/c_harness.py PLATFORM FMU MODE [ARGS...]
+
+runs `harness <the FMU's binary for PLATFORM> <GUID> MODE ARGS...` (docs/platforms.md).
+"""
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import zipfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SOURCE = ROOT / "tests" / "c" / "harness.c"
+WORK = ROOT / "target" / "c-harness"
+# The FMI folder, the compiler, the binary's suffix, and how it runs on this x86_64 Linux machine.
+PLATFORMS = {
+    "linux64": ("gcc", ".so", []),
+    "win64": ("x86_64-w64-mingw32-gcc", ".dll", ["wine"]),
+    "aarch64-linux": ("aarch64-linux-gnu-gcc", ".so", ["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu"]),
+}
+# The platforms that run here under an emulator; darwin64 cannot run here at all.
+EMULATED = [p for p, (_, _, runner) in PLATFORMS.items() if runner]
+# -ffp-contract=off: the input interpolation must round as numpy's does (gcc fuses a * b + c on
+# aarch64 by default). __USE_MINGW_ANSI_STDIO: mingw's own printf and strtod, which round
+# correctly, where msvcrt's need not.
+FLAGS = ["-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off"]
+
+
+def folder(platform):
+    d = WORK / platform
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def build(platform):
+    """The harness executable for a platform (rebuilt when harness.c is newer)."""
+    cc, _, _ = PLATFORMS[platform]
+    d = folder(platform)
+    exe = d / ("harness.exe" if platform == "win64" else "harness")
+    if not exe.exists() or exe.stat().st_mtime < SOURCE.stat().st_mtime:
+        if platform == "win64":
+            subprocess.run([cc, *FLAGS, "-D__USE_MINGW_ANSI_STDIO=1", "-o", str(exe), str(SOURCE)], check=True)
+            # Wine 8 lacks bcryptprimitives.dll, which Rust's std loads: a stand-in beside the
+            # harness, where the loader looks first. Only here: an FMU never carries it.
+            subprocess.run([cc, *FLAGS, "-shared", "-o", str(d / "bcryptprimitives.dll"), str(SOURCE.with_name("bcryptprimitives.c")),
+                            "-ladvapi32"], check=True)
+        else:
+            subprocess.run([cc, *FLAGS, "-o", str(exe), str(SOURCE), "-ldl", "-lpthread", "-lm"], check=True)
+    return exe
+
+
+def env(platform):
+    """The environment a platform's harness runs in: Wine with its own prefix under target/ (made
+    on first use, about 10 s), no debug chatter, no Mono or Gecko installer."""
+    e = dict(os.environ)
+    if platform == "win64":
+        e.update(WINEPREFIX=str(WORK / "wineprefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    return e
+
+
+def host_path(platform, path):
+    """A path as the harness sees it: Wine maps / to drive Z:."""
+    path = str(pathlib.Path(path).resolve())
+    return "Z:" + path.replace("/", "\\") if platform == "win64" else path
+
+
+def resource_uri(platform, path):
+    """fmuResourceLocation as an importer on that platform passes it."""
+    path = str(pathlib.Path(path).resolve())
+    return "file:///Z:" + path if platform == "win64" else "file://" + path
+
+
+def available(platform):
+    """None when the platform's compiler and runner are installed, else what is missing."""
+    cc, _, runner = PLATFORMS[platform]
+    missing = [t for t in [cc] + runner[:1] if shutil.which(t) is None]
+    return f"{', '.join(missing)} not installed (scripts/setup.sh --cross)" if missing else None
+
+
+def extract(fmu, platform, into):
+    """The FMU's binary for the platform, its GUID and its resources folder, unpacked into `into`."""
+    _, suffix, _ = PLATFORMS[platform]
+    into = pathlib.Path(into)
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(into)
+    md = (into / "modelDescription.xml").read_text()
+    guid = re.search(r'guid="([^"]+)"', md).group(1)
+    identifier = re.search(r'<CoSimulation[^>]*modelIdentifier="([^"]+)"', md).group(1)
+    lib = into / "binaries" / platform / (identifier + suffix)
+    if not lib.is_file():
+        raise FileNotFoundError(f"{fmu} has no binaries/{platform}/{identifier}{suffix}: build it with fmu-build --platforms")
+    (into / "resources").mkdir(exist_ok=True)
+    return lib, guid, into / "resources"
+
+
+def run(platform, lib, guid, args, timeout=900):
+    """Runs the harness: (returncode, stdout + stderr)."""
+    exe = build(platform)
+    _, _, runner = PLATFORMS[platform]
+    cmd = runner + [str(exe), host_path(platform, lib), guid] + [str(a) for a in args]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env(platform), cwd=exe.parent)
+    return out.returncode, out.stdout + out.stderr
+
+
+def main():
+    platform, fmu, *args = sys.argv[1:]
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        lib, guid, _ = extract(fmu, platform, d)
+        rc, text = run(platform, lib, guid, args)
+    print(text, end="")
+    sys.exit(rc)
+
+
+if __name__ == "__main__":
+    main()
