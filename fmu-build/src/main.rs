@@ -123,7 +123,15 @@ fn build_binaries(m: &Model, platforms: &[Platform]) -> Result<Vec<(String, Vec<
         .iter()
         .map(|&p| {
             eprintln!("fmu-build: building the release cdylib of {} for {}", m.identifier, p.folder());
+            let started = std::time::Instant::now();
             let bytes = platforms::build(&root(), &target_dir(), m.package, m.identifier, p)?;
+            eprintln!(
+                "fmu-build: {} for {}: {:.2} MB, built in {:.0} s",
+                m.identifier,
+                p.folder(),
+                bytes.len() as f64 * 1e-6,
+                started.elapsed().as_secs_f64()
+            );
             Ok((format!("{}/{}", p.folder(), p.library(m.identifier)), bytes))
         })
         .collect()

@@ -9,7 +9,8 @@ A run fails on
 - a hang (a call that does not return within the per-call watchdog, 20 s),
 - an OK where the standard or the README requires an error: a call outside its states, a value
   out of its declared range, a step of h <= 0 or from another time, a set of an output or of a
-  fixed parameter after initialisation, bytes that are not a whole state.
+  fixed parameter after initialisation, bytes that are not a whole state;
+- a value read with OK that is not finite.
 Every failing sequence is written to tests/fuzz/regressions/ and replayed by the tests from then
 on. The seeded corpus in tests/fuzz/corpus/ is run first, then mutations of it and random
 sequences. Python and ctypes drive the FMU as real importers do (fmpy's bindings), and a crash
@@ -117,7 +118,10 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
             elif name == "reset":
                 s.reset()
             elif name == "getReal":
-                s.getReal([reals[call[1]][0]])
+                value = s.getReal([reals[call[1]][0]])[0]
+                if not math.isfinite(value):
+                    # A value read with fmi2OK is a number, never NaN or infinity.
+                    violations.append(f"call {k}: getReal {call[1]} = {value} with fmi2OK")
             elif name == "setReal":
                 vr, caus, variab, lo, hi = reals[call[1]]
                 v = call[2]
@@ -162,9 +166,11 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
                 data = bytes(s.serializeFMUstate(states[-1]))
                 kind = call[1]
                 if kind == "mutated":
-                    # -1e270 at an offset: a crafted state, refused or harmless, never a hang.
+                    # A double (-1e270 unless the call names another) at an offset: a crafted
+                    # state, refused or harmless, never a hang or a non-finite output.
                     at = (call[2] if len(call) > 2 else 0) % max(1, len(data) - 8)
-                    blob = data[:at] + struct.pack("<d", -1e270) + data[at + 8:]
+                    value = call[3] if len(call) > 3 else -1e270
+                    blob = data[:at] + struct.pack("<d", value) + data[at + 8:]
                 else:
                     blob = {"whole": data, "truncated": data[: len(data) // 2], "junk": data + b"x", "empty": b""}[kind]
                 if kind in ("truncated", "junk", "empty"):
