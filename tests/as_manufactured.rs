@@ -116,7 +116,7 @@ fn the_inspection_classifies_known_gears_as_computed_by_hand() {
     // A pure parabolic form A ((2u/0.95 - 1)^2 - 1/3): no least-squares slope, range A.
     for (a, class) in [(13e-6 * 0.999, 7), (13e-6 * 1.001, 8)] {
         let x = |u: f64| 2.0 * u / EVALUATION_RANGE - 1.0;
-        let g = measured(f, |_, u| a * (x(u).powi(2) - 1.0 / 3.0), zero, None);
+        let g = measured(f, |_, u| a * (maths::powi(x(u), 2) - 1.0 / 3.0), zero, None);
         assert_eq!(class_of(&g), Some(class), "form {a}");
     }
     // One tooth out of pitch by p: f_p = p (and -p at the next), F_p = p.

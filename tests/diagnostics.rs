@@ -34,8 +34,8 @@ fn one_impulse_raises_kurtosis_and_crest_as_computed_by_hand() {
     let mut x = vec![0.0; N];
     x[100] = 1.0;
     let m = 1.0 / N as f64;
-    let m2 = (1.0 - m).powi(2) + (N as f64 - 1.0) * m * m;
-    let m4 = (1.0 - m).powi(4) + (N as f64 - 1.0) * m.powi(4);
+    let m2 = maths::powi(1.0 - m, 2) + (N as f64 - 1.0) * m * m;
+    let m4 = maths::powi(1.0 - m, 4) + (N as f64 - 1.0) * maths::powi(m, 4);
     assert!((kurtosis(&x) - N as f64 * m4 / (m2 * m2)).abs() < 1e-9);
     // Sine plus one impulse: kurtosis far above the sine's 1.5, crest factor up.
     let mut y = wave(|t| maths::sin(49.0 * t));

@@ -1,6 +1,7 @@
 //! The packed FMU through a second, independent importer: fmi-rs (`fmi` crate). It must give the
 //! same outputs as fmpy for the same inputs and seed, bit for bit.
 //! Needs target/fmu/GearDyn.fmu and the Python environment: `./test.sh` builds both and runs it.
+use geardyn::maths;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -107,14 +108,14 @@ fn hex_to_f64(s: &str) -> f64 {
     let mut e = exp.parse::<i32>().unwrap() - 4 * frac.len() as i32;
     let mut v = bits as f64;
     while e < -500 {
-        v *= 2f64.powi(-500);
+        v *= maths::powi(2f64, -500);
         e += 500;
     }
     while e > 500 {
-        v *= 2f64.powi(500);
+        v *= maths::powi(2f64, 500);
         e -= 500;
     }
-    v *= 2f64.powi(e);
+    v *= maths::powi(2f64, e);
     if neg {
         -v
     } else {

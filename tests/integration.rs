@@ -3,6 +3,7 @@
 //! integrator, and splits any interval into internal steps.
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
+use geardyn::maths;
 use geardyn::model::system::*;
 use geardyn::model::{internal_steps, Inputs, Parameters, Simulation};
 use ode_solvers::dop_shared::OutputType;
@@ -178,7 +179,7 @@ fn geardyn_te(p: &Parameters, h: f64, t_end: f64, dx: f64) -> Vec<f64> {
 
 /// RMS over the samples of the difference, relative to the reference's RMS.
 fn relative_error(a: &[f64], reference: &[f64]) -> f64 {
-    let d: f64 = a.iter().zip(reference).map(|(x, r)| (x - r).powi(2)).sum();
+    let d: f64 = a.iter().zip(reference).map(|(x, r)| maths::powi(x - r, 2)).sum();
     let n: f64 = reference.iter().map(|r| r * r).sum();
     (d / n).sqrt()
 }

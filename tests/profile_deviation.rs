@@ -30,7 +30,7 @@ fn uniform_stream_is_the_documented_map_of_chacha8() {
     let v: Vec<f64> = (0..200_000).map(|_| s.uniform()).collect();
     assert!(v.iter().all(|&x| (0.0..1.0).contains(&x)));
     let mean = v.iter().sum::<f64>() / v.len() as f64;
-    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+    let var = v.iter().map(|x| maths::powi(x - mean, 2)).sum::<f64>() / v.len() as f64;
     assert!((mean - 0.5).abs() < 3e-3 && (var - 1.0 / 12.0).abs() < 1e-3, "{mean} {var}");
 }
 
@@ -71,7 +71,7 @@ fn per_tooth_parameters_match_nominal_and_scatter() {
     }
     let stats = |v: &[f64]| {
         let m = v.iter().sum::<f64>() / v.len() as f64;
-        (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt())
+        (m, (v.iter().map(|x| maths::powi(x - m, 2)).sum::<f64>() / v.len() as f64).sqrt())
     };
     for (name, v) in [("f_Ha", &fha), ("f_f", &ff), ("n", &n)] {
         let (m, sd) = stats(v);

@@ -20,7 +20,7 @@ fn small_cut_matches_the_sagitta_formula() {
     let p = Parameters::set_a();
     let g = Geometry::new(&p).unwrap();
     let (rho_p, rho_g) = (g.pinion.roll_distance(g.pinion.pitch), g.gear.roll_distance(g.gear.pitch));
-    let sagitta = |d: f64| (d / 2.0).powi(2) / 2.0 * (1.0 / rho_p + 1.0 / rho_g);
+    let sagitta = |d: f64| maths::powi(d / 2.0, 2) / 2.0 * (1.0 / rho_p + 1.0 / rho_g);
     let peak = fault(1.5).peak_error();
     assert!((peak / sagitta(1.5e-3) - 1.0).abs() < 0.10, "peak {peak:e} vs sagitta {:e}", sagitta(1.5e-3));
     assert!((sagitta(1.5e-3) - 52e-6).abs() < 1e-6);

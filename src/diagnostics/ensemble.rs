@@ -1,11 +1,13 @@
 //! Statistics over an ensemble of runs (docs/model.md §7: convergence is judged on the mean and
 //! the seed spread when single runs are chaotic), and a deterministic parallel map for them.
 
+use crate::maths;
+
 /// Mean and sample standard deviation (n - 1).
 pub fn mean_std(x: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
     let m = x.iter().sum::<f64>() / n;
-    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    let v = x.iter().map(|v| maths::powi(v - m, 2)).sum::<f64>() / (n - 1.0).max(1.0);
     (m, v.sqrt())
 }
 

@@ -170,7 +170,7 @@ pub fn na4(residuals: &[Vec<f64>]) -> f64 {
     let last = residuals.last().expect("at least one residual");
     let central = |r: &[f64], k: i32| {
         let m = r.iter().sum::<f64>() / r.len() as f64;
-        r.iter().map(|v| (v - m).powi(k)).sum::<f64>() / r.len() as f64
+        r.iter().map(|v| maths::powi(v - m, k)).sum::<f64>() / r.len() as f64
     };
     let mean_var = residuals.iter().map(|r| central(r, 2)).sum::<f64>() / residuals.len() as f64;
     central(last, 4) / (mean_var * mean_var)

@@ -1,6 +1,7 @@
 //! Diagnostics on plain signals (docs/model.md §9): synchronous average in the angle domain and the
 //! statistical moments of a waveform. Knows nothing of the gear model.
 
+use crate::maths;
 use std::f64::consts::PI;
 
 pub mod ensemble;
@@ -62,9 +63,9 @@ pub fn rms(x: &[f64]) -> f64 {
 pub fn normalised_moment(x: &[f64], k: i32) -> f64 {
     let n = x.len() as f64;
     let mean = x.iter().sum::<f64>() / n;
-    let m2: f64 = x.iter().map(|v| (v - mean).powi(2)).sum();
-    let mk: f64 = x.iter().map(|v| (v - mean).powi(k)).sum();
-    n.powi(k / 2 - 1) * mk / m2.powi(k / 2)
+    let m2: f64 = x.iter().map(|v| maths::powi(v - mean, 2)).sum();
+    let mk: f64 = x.iter().map(|v| maths::powi(v - mean, k)).sum();
+    maths::powi(n, k / 2 - 1) * mk / maths::powi(m2, k / 2)
 }
 
 pub fn kurtosis(x: &[f64]) -> f64 {

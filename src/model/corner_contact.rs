@@ -116,7 +116,7 @@ impl<'a> CornerGeometry<'a> {
     /// the pair at pinion roll s: the gear is turned to its conjugate position for s.
     pub fn gear_tip_corner(&self, s: f64) -> (f64, f64) {
         let g = &self.geo.gear;
-        let t = ((g.tip / g.base).powi(2) - 1.0).sqrt();
+        let t = (maths::powi(g.tip / g.base, 2) - 1.0).sqrt();
         let gamma = (PI - self.geo.pressure_angle) + (self.geo.line_of_action() - s) / g.base;
         let phi = gamma - (t - maths::atan(t));
         (self.geo.centre_distance + g.tip * maths::cos(phi), g.tip * maths::sin(phi))
@@ -125,7 +125,7 @@ impl<'a> CornerGeometry<'a> {
     /// Pinion tip corner, world frame, for the pair at pinion roll s.
     pub fn pinion_tip_corner(&self, s: f64) -> (f64, f64) {
         let p = &self.geo.pinion;
-        let t = ((p.tip / p.base).powi(2) - 1.0).sqrt();
+        let t = (maths::powi(p.tip / p.base, 2) - 1.0).sqrt();
         let phi = -self.geo.pressure_angle + s / p.base - (t - maths::atan(t));
         (p.tip * maths::cos(phi), p.tip * maths::sin(phi))
     }
@@ -140,7 +140,7 @@ impl<'a> CornerGeometry<'a> {
         if r <= rbp {
             return None;
         }
-        let t = ((r / rbp).powi(2) - 1.0).sqrt();
+        let t = (maths::powi(r / rbp, 2) - 1.0).sqrt();
         let beta0 = maths::atan2(y, x) + involute(maths::acos(rbp / r));
         let beta0_flank = -geo.pressure_angle + s / rbp;
         let gap = rbp * (beta0 - beta0_flank);
@@ -162,7 +162,7 @@ impl<'a> CornerGeometry<'a> {
         if r <= rbg {
             return None;
         }
-        let t = ((r / rbg).powi(2) - 1.0).sqrt();
+        let t = (maths::powi(r / rbg, 2) - 1.0).sqrt();
         let gamma_q = maths::atan2(dy, dx) + involute(maths::acos(rbg / r));
         let gamma_flank = (PI - geo.pressure_angle) + (geo.line_of_action() - s) / rbg;
         // The gear flank leads the corner; the gear must fall back (gamma grow) to close the gap.

@@ -77,12 +77,12 @@ impl Tooth {
         let a2 = self.alpha2;
         let a1 = s / r.base - a2;
         let (c1, s1) = (maths::cos(a1), maths::sin(a1));
-        let upper = if r.root >= r.base { a2 - ((r.root / r.base).powi(2) - 1.0).sqrt() } else { a2 };
+        let upper = if r.root >= r.base { a2 - (maths::powi(r.root / r.base, 2) - 1.0).sqrt() } else { a2 };
         let g = |a: f64| maths::sin(a) + (a2 - a) * maths::cos(a);
         let panels = 8;
         let bending = integrate(&self.rule, panels, -a1, upper, |a| {
             let t = 1.0 + c1 * ((a2 - a) * maths::sin(a) - maths::cos(a));
-            3.0 * t * t * (a2 - a) * maths::cos(a) / (2.0 * e * w * g(a).powi(3))
+            3.0 * t * t * (a2 - a) * maths::cos(a) / (2.0 * e * w * maths::powi(g(a), 3))
         });
         let shear = integrate(&self.rule, panels, -a1, upper, |a| 1.2 * (1.0 + nu) * (a2 - a) * maths::cos(a) * c1 * c1 / (e * w * g(a)));
         let axial = integrate(&self.rule, panels, -a1, upper, |a| (a2 - a) * maths::cos(a) * s1 * s1 / (2.0 * e * w * g(a)));
@@ -96,7 +96,7 @@ impl Tooth {
             let h = r.base * maths::sin(a2);
             let lo = 1.0 - (r.root / r.base) * c1 * maths::cos(a3);
             let hi = 1.0 - c1 * maths::cos(a2);
-            c.bending += (lo.powi(3) - hi.powi(3)) / (2.0 * e * w * c1 * maths::sin(a2).powi(3));
+            c.bending += (maths::powi(lo, 3) - maths::powi(hi, 3)) / (2.0 * e * w * c1 * maths::powi(maths::sin(a2), 3));
             c.shear += 1.2 * (1.0 + nu) * c1 * c1 * d1 / (e * w * h);
             c.axial += s1 * s1 * d1 / (2.0 * e * w * h);
         }
@@ -109,14 +109,14 @@ impl Tooth {
         let u_f = x_c - y_c * maths::tan(a1) - r.root * maths::cos(theta_f);
         let q = u_f / s_f;
         let (l, m, p, qq) = (sainsot(0, theta_f, h_f), sainsot(1, theta_f, h_f), sainsot(2, theta_f, h_f), sainsot(3, theta_f, h_f));
-        c.fillet = c1 * c1 / (e * w) * (l * q * q + m * q + p * (1.0 + qq * maths::tan(a1).powi(2)));
+        c.fillet = c1 * c1 / (e * w) * (l * q * q + m * q + p * (1.0 + qq * maths::powi(maths::tan(a1), 2)));
         c
     }
 }
 
 /// Hertz compliance of a pair, `4 (1 - nu^2) / (pi E b)` (Yang & Lin 1987).
 pub fn hertz_compliance(mat: &Material) -> f64 {
-    4.0 * (1.0 - mat.poisson_ratio.powi(2)) / (std::f64::consts::PI * mat.youngs_modulus * mat.face_width)
+    4.0 * (1.0 - maths::powi(mat.poisson_ratio, 2)) / (std::f64::consts::PI * mat.youngs_modulus * mat.face_width)
 }
 
 /// Pair stiffness over the path of contact, with its summary figures.

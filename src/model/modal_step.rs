@@ -33,7 +33,7 @@ fn mul(x: &M4, y: &M4) -> M4 {
 fn expm(a: &M4) -> M4 {
     let norm = a.iter().take(2).map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
     let s = if norm > 0.25 { maths::log2(norm / 0.25).ceil() as i32 } else { 0 };
-    let scale = 0.5f64.powi(s);
+    let scale = maths::powi(0.5f64, s);
     let mut x = [[0.0; 4]; 4];
     for i in 0..4 {
         for j in 0..4 {

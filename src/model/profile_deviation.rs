@@ -278,7 +278,7 @@ impl ProfileDeviations {
             window += te[(i + PER_PITCH) % n] - te[i];
         }
         let mean = dev.iter().sum::<f64>() / n as f64;
-        (dev.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n as f64).sqrt()
+        (dev.iter().map(|d| maths::powi(d - mean, 2)).sum::<f64>() / n as f64).sqrt()
     }
 }
 

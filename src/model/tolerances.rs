@@ -46,7 +46,7 @@ impl FlankTolerances {
     /// "beyond class Q - 1" is defined for Q = 1.
     pub fn iso1328(class: u32, module: f64, diameter: f64) -> Self {
         let (m, d) = (module * 1e3, diameter * 1e3);
-        let step = 2f64.sqrt().powi(class as i32 - 5);
+        let step = maths::powi(2f64.sqrt(), class as i32 - 5);
         let t = |base: f64| round_um(base * step) * 1e-6;
         let f_p = 0.001 * d + 0.4 * m + 5.0;
         let big_f_p = 0.002 * d + 0.55 * d.sqrt() + 0.7 * m + 12.0;

@@ -88,8 +88,8 @@ impl ToothFault {
         }
         let g = &geo.gear;
         let rb = g.base;
-        let t_lo = ((g.root.max(rb) / rb).powi(2) - 1.0).sqrt();
-        let t_tip = ((g.tip / rb).powi(2) - 1.0).sqrt();
+        let t_lo = (maths::powi(g.root.max(rb) / rb, 2) - 1.0).sqrt();
+        let t_tip = (maths::powi(g.tip / rb, 2) - 1.0).sqrt();
         // Centre: the pitch point moved along the flank by an arc length (r_b t^2 / 2 is the arc).
         let t_pitch = maths::tan(geo.pressure_angle);
         let tc2 = t_pitch * t_pitch + 2.0 * p.fault_center_offset / rb;
@@ -141,7 +141,7 @@ impl ToothFault {
                     return None;
                 }
                 let beta0 = maths::atan2(y, x) + involute(maths::acos(rbp / r));
-                let t = ((r / rbp).powi(2) - 1.0).sqrt();
+                let t = (maths::powi(r / rbp, 2) - 1.0).sqrt();
                 Some((rbp * (beta0 - beta0_flank), t - beta0))
             };
             match flank.closest(&advance) {

@@ -2,6 +2,7 @@
 //! contact and pair-change events (docs/model.md §7).
 
 use super::*;
+use crate::maths;
 
 pub(super) struct StepCache {
     pub(super) h: f64,
@@ -60,7 +61,7 @@ impl Simulation {
     /// Static equilibrium for the current inputs at the current mesh position (docs/model.md §6).
     pub(super) fn static_equilibrium(&mut self) {
         let na = self.modes.len();
-        let w2: Vec<f64> = self.modes.iter().map(|&i| self.system.omega[i].powi(2)).collect();
+        let w2: Vec<f64> = self.modes.iter().map(|&i| maths::powi(self.system.omega[i], 2)).collect();
         let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
         *self.pos = pos;
         let c = self.participations(&pos);

@@ -145,7 +145,7 @@ mod tests {
         // Unloaded machine, a speed step at the flange: the coupling torque oscillates at
         // sqrt(k/J) sqrt(1 - zeta^2) and decays with zeta.
         let p = BrakeParameters { torque_setpoint: 0.0, ..BrakeParameters::default() };
-        let wd = (p.coupling_stiffness / p.inertia).sqrt() * (1.0 - p.coupling_damping_ratio.powi(2)).sqrt();
+        let wd = (p.coupling_stiffness / p.inertia).sqrt() * (1.0 - p.coupling_damping_ratio * p.coupling_damping_ratio).sqrt();
         let mut b = Brake::new(p);
         let dt = 1e-5;
         let (mut crossings, mut last, mut first) = (0, 0.0, None);

@@ -61,7 +61,7 @@ impl Default for MotorParameters {
             base_frequency: 87.0,
             slip_time_constant: 0.01,
             // Rotor plus GearDyn's set A reduced to the input shaft: J_p + (J_g + J_brake) (z_p/z_g)^2.
-            feedforward_inertia: 0.0087 + 6.0e-5 + (2.6e-3 + 4.5e-3) * (17.0f64 / 49.0).powi(2),
+            feedforward_inertia: 0.0087 + 6.0e-5 + (2.6e-3 + 4.5e-3) * (17.0f64 / 49.0) * (17.0f64 / 49.0),
             kp: 0.4,
             ki: 4.0,
             torque_limit: 40.0,
@@ -157,7 +157,7 @@ impl Motor {
     /// base frequency, falling as (f_base / f_s)^2 in field weakening.
     fn breakdown_torque_at(&self, speed: f64, w_r: f64) -> f64 {
         let f_s = (self.p.pole_pairs as f64 * speed + w_r).abs() / (2.0 * std::f64::consts::PI);
-        let weak = if f_s > self.p.base_frequency { (self.p.base_frequency / f_s).powi(2) } else { 1.0 };
+        let weak = if f_s > self.p.base_frequency { (self.p.base_frequency / f_s) * (self.p.base_frequency / f_s) } else { 1.0 };
         self.p.breakdown_torque() * weak
     }
 
