@@ -149,3 +149,47 @@ fn ensemble_mean_std_and_parallel_map_keep_order() {
     let out = map_parallel(&items, 4, |x| x * x);
     assert_eq!(out, items.iter().map(|x| x * x).collect::<Vec<_>>());
 }
+
+/// The DFT by its definition, O(n^2), with the angle reduced exactly (k j mod n).
+fn naive_dft(x: &[f64]) -> Vec<(f64, f64)> {
+    let n = x.len();
+    (0..n)
+        .map(|k| {
+            x.iter().enumerate().fold((0.0, 0.0), |(re, im), (j, &v)| {
+                let (s, c) = maths::sin_cos(-2.0 * PI * ((k * j) % n) as f64 / n as f64);
+                (re + v * c, im + v * s)
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn the_transform_is_the_dft_for_powers_of_two_and_other_lengths_and_inverts() {
+    use geardyn::diagnostics::spectrum::{forward, inverse_real};
+    // Radix 2 (16, 1024) and Bluestein (others, 1023 = 3 x 11 x 31, and a prime, 17).
+    for n in [1, 2, 3, 16, 17, 100, 1000, 1023, 1024] {
+        let x = noise(n, n as u64);
+        let scale = x.iter().map(|v| v.abs()).sum::<f64>();
+        let fast = forward(&x);
+        for (k, (f, (re, im))) in fast.iter().zip(naive_dft(&x)).enumerate() {
+            let err = (f.re - re).abs().max((f.im - im).abs());
+            assert!(err < 1e-13 * scale, "n = {n}, order {k}: {f:?} against ({re}, {im}), error {err:e}");
+        }
+        let back = inverse_real(&fast);
+        let worst = x.iter().zip(&back).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-13 * scale / n as f64 + 1e-15, "n = {n}: inverse off by {worst:e}");
+    }
+}
+
+#[test]
+fn the_indicators_of_the_largest_allowed_average_are_computed_in_n_log_n() {
+    // 65536 points, 5 teeth (sa.points_per_revolution's maximum, gear.teeth's minimum): with a
+    // DFT sum per order this took 22 s a revolution; as a transform, well under a second. No
+    // timing is asserted (the machine is shared): the test is that it finishes and is finite.
+    let n = 65536;
+    let x: Vec<f64> =
+        (0..n).map(|j| maths::sin(2.0 * PI * 5.0 * j as f64 / n as f64) + 0.1 * maths::sin(2.0 * PI * 3.0 * j as f64 / n as f64)).collect();
+    let ind = indicators(&x, 5);
+    assert!((ind.fm0 - 2.2 / 1.0).abs() < 0.05, "{ind:?}");
+    assert!(ind.rms.is_finite() && ind.kurtosis.is_finite());
+}

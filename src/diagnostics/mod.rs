@@ -8,6 +8,7 @@ pub mod ensemble;
 pub mod indicators;
 pub mod online;
 pub mod sensor;
+pub mod spectrum;
 
 pub use indicators::{indicators, Indicators};
 pub use online::OnlineSynchronousAverage;
