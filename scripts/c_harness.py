@@ -38,11 +38,15 @@ def folder(platform):
 
 
 def build(platform):
-    """The harness executable for a platform (rebuilt when harness.c is newer)."""
+    """The harness executable for a platform (rebuilt when its sources or flags change)."""
+    import hashlib
+
     cc, _, _ = PLATFORMS[platform]
     d = folder(platform)
     exe = d / ("harness.exe" if platform == "win64" else "harness")
-    if not exe.exists() or exe.stat().st_mtime < SOURCE.stat().st_mtime:
+    stamp = d / "build.stamp"
+    key = hashlib.sha256(repr(FLAGS).encode() + SOURCE.read_bytes() + SOURCE.with_name("bcryptprimitives.c").read_bytes()).hexdigest()
+    if not exe.exists() or not stamp.exists() or stamp.read_text() != key:
         if platform == "win64":
             subprocess.run([cc, *FLAGS, "-D__USE_MINGW_ANSI_STDIO=1", "-o", str(exe), str(SOURCE)], check=True)
             # Wine 8 lacks bcryptprimitives.dll, which Rust's std loads: a stand-in beside the
@@ -51,6 +55,7 @@ def build(platform):
                             "-ladvapi32"], check=True)
         else:
             subprocess.run([cc, *FLAGS, "-o", str(exe), str(SOURCE), "-ldl", "-lpthread", "-lm"], check=True)
+        stamp.write_text(key)
     return exe
 
 

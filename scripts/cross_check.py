@@ -1,5 +1,6 @@
 """The FMI cross-check kit of GearDyn: a vendor tree of test FMUs with reference results, the
-results of two independent importers, and the regression guard against committed references.
+results of three independent importers (and of the C harness on other platforms), and the
+regression guard against committed references.
 
     .venv/bin/python scripts/cross_check.py [--out target/cross-check] [--update-references]
 
@@ -200,8 +201,10 @@ def largest_deviation(a_csv, b_csv):
     assert a.dtype.names == b.dtype.names and a.shape == b.shape, "different names or rows"
     worst = (0.0, "")
     for n in a.dtype.names:
+        if not np.array_equal(np.isfinite(a[n]), np.isfinite(b[n])):
+            return (float("inf"), n)  # a NaN or infinity where the other has a number
         scale = max(np.ptp(a[n]), np.abs(a[n]).max()) or 1.0
-        worst = max(worst, (float(np.abs(a[n] - b[n]).max() / scale), n))
+        worst = max(worst, (float(np.nanmax(np.abs(a[n] - b[n])) / scale), n))
     return worst
 
 

@@ -18,9 +18,18 @@ pub fn uri_to_path(uri: &str) -> Option<PathBuf> {
 
 /// `uri_to_path` for either kind of platform, so that both are tested on each.
 fn uri_to_path_text(uri: &str, windows: bool) -> Option<String> {
-    let rest = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:"))?;
-    // file://localhost/p and file:///p both name /p.
-    let rest = rest.strip_prefix("localhost").unwrap_or(rest);
+    let (rest, host) = match uri.strip_prefix("file://") {
+        // file://localhost/p and file:///p both name /p; file://server/share/p names a share.
+        Some(r) => {
+            let r = r.strip_prefix("localhost").unwrap_or(r);
+            (r, !r.starts_with('/'))
+        }
+        None => (uri.strip_prefix("file:")?, false),
+    };
+    if host && !windows {
+        return None; // another machine's file
+    }
+    let unc = if host { "//" } else { "" };
     let bytes = rest.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -35,7 +44,7 @@ fn uri_to_path_text(uri: &str, windows: bool) -> Option<String> {
         out.push(bytes[i]);
         i += 1;
     }
-    let path = String::from_utf8(out).ok()?;
+    let path = format!("{unc}{}", String::from_utf8(out).ok()?);
     // `/C:/d` (file:///C:/d, file:/C:/d) is a rooted path on Windows only without its slash.
     let b = path.as_bytes();
     if windows && b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':' {
@@ -140,5 +149,8 @@ mod tests {
             assert_eq!(uri_to_path_text(uri, true).as_deref(), Some(windows), "{uri}");
         }
         assert_eq!(uri_to_path_text("http://example.org/r", true), None);
+        // A Windows share: a UNC path there, another machine's file elsewhere.
+        assert_eq!(uri_to_path_text("file://server/share/r", true).as_deref(), Some("//server/share/r"));
+        assert_eq!(uri_to_path_text("file://server/share/r", false), None);
     }
 }

@@ -9,12 +9,20 @@
 //! - PE (Windows): `DllMain` on `DLL_PROCESS_DETACH`, which `FreeLibrary` calls (the linker drops
 //!   a `.fini_array` section from a DLL without a word). mingw's startup code calls the DLL's own
 //!   `DllMain`. Only when `FreeLibrary` unloads the DLL: at process exit the other threads are
-//!   gone mid-call and Windows frees everything anyway.
+//!   gone mid-call and Windows frees everything anyway. It runs under the loader lock; it takes
+//!   the build cache's and the panic hook's locks, which no other thread holds unless the
+//!   importer unloads the library while calling it.
+//!
+//! Known limits: the ELF and Mach-O hooks also run at `exit`, while another thread could still
+//! be inside a call; and macOS does not unload an image that has registered thread-local
+//! destructors (the layer's panic message registers one after the first caught panic), so
+//! there `dlclose` then keeps the image and its globals, which the next load uses again.
 
 #[macro_export]
 #[doc(hidden)]
 macro_rules! on_unload {
     ($hook:path) => {
+        // The loader calls each `.fini_array` entry as an `extern "C" fn()`, which this is.
         #[cfg(all(not(target_vendor = "apple"), not(windows)))]
         #[used]
         #[unsafe(link_section = ".fini_array")]
@@ -38,6 +46,8 @@ macro_rules! on_unload {
                 // image to `__cxa_atexit`; `run` takes no data and is called once, at unload.
                 unsafe { __cxa_atexit(run, ::std::ptr::null_mut(), &raw const __dso_handle) };
             }
+            // dyld calls each `__mod_init_func` entry as an `extern "C" fn()` when it loads
+            // the image, which this is.
             #[used]
             #[unsafe(link_section = "__DATA,__mod_init_func")]
             static REGISTER: extern "C" fn() = register;

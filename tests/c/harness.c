@@ -247,7 +247,7 @@ static void *thread_main(void *p) {
 
 /* ---- the cross-check case, as fmpy's simulate_fmu runs an FMI 2.0 Co-Simulation FMU ---- */
 
-enum { MAX_VARS = 64, MAX_ROWS = 4096, LINE = 8192 };
+enum { MAX_VARS = 256, MAX_INPUTS = 16, MAX_ROWS = 4096, LINE = 8192 };
 
 typedef struct {
     char name[128];
@@ -278,8 +278,8 @@ static double opt_value(const char *path, const char *key) {
 typedef struct {
     int rows, cols; /* cols: the inputs, without time */
     double t[MAX_ROWS];
-    double v[MAX_VARS][MAX_ROWS];
-    fmi2ValueReference vr[MAX_VARS];
+    double v[MAX_INPUTS][MAX_ROWS];
+    fmi2ValueReference vr[MAX_INPUTS];
 } Series;
 
 static int read_series(const char *path, const Var *inputs, int n_inputs, Series *s) {
@@ -295,6 +295,10 @@ static int read_series(const char *path, const Var *inputs, int n_inputs, Series
     char *save = NULL, *tok = strtok_r(line, ",", &save); /* "time" */
     while ((tok = strtok_r(NULL, ",", &save))) {
         int found = 0;
+        if (s->cols == MAX_INPUTS) {
+            fprintf(stderr, "%s: more than %d inputs\n", path, MAX_INPUTS);
+            return 0;
+        }
         for (int k = 0; k < n_inputs; k++)
             if (strcmp(inputs[k].name, tok) == 0) {
                 s->vr[s->cols++] = inputs[k].vr;
@@ -306,7 +310,11 @@ static int read_series(const char *path, const Var *inputs, int n_inputs, Series
         }
     }
     s->rows = 0;
-    while (fgets(line, sizeof line, f) && s->rows < MAX_ROWS) {
+    while (fgets(line, sizeof line, f)) {
+        if (s->rows == MAX_ROWS) {
+            fprintf(stderr, "%s: more than %d rows\n", path, MAX_ROWS);
+            return 0;
+        }
         char *p = line;
         s->t[s->rows] = strtod(p, &p);
         for (int c = 0; c < s->cols; c++) s->v[c][s->rows] = strtod(p + 1, &p);
@@ -344,7 +352,7 @@ static double next_event(const Series *s, double time) {
 
 static int apply_inputs(const Api *api, fmi2Component c, const Series *s, double time, int after_event) {
     if (!s) return 0;
-    double v[MAX_VARS];
+    double v[MAX_INPUTS];
     for (int k = 0; k < s->cols; k++) v[k] = interpolate(s, k, time, after_event);
     return api->set_real(c, s->vr, (size_t)s->cols, v);
 }
@@ -374,6 +382,10 @@ static int run_case(const Api *api, const char *guid, char **argv) {
     char kind[16], type[4];
     Var v;
     while (vf && fscanf(vf, "%15s %127s %u", kind, v.name, &v.vr) == 3) {
+        if (n_out == MAX_VARS || n_in == MAX_INPUTS) {
+            fprintf(stderr, "%s: more than %d outputs or %d inputs\n", vars_file, MAX_VARS, MAX_INPUTS);
+            return 2;
+        }
         v.integer = 0;
         if (strcmp(kind, "output") == 0) {
             if (fscanf(vf, "%3s", type) != 1) return 2;
@@ -410,9 +422,9 @@ static int run_case(const Api *api, const char *guid, char **argv) {
     CHECK(apply_inputs(api, c, s, time, 0));
     CHECK(api->exit_init(c));
     CHECK(record(out, api, c, time, outs, n_out));
-    for (long n_steps = 0;; n_steps++) {
+    for (long n_steps = 0;;) {
         if (time > stop || isclose(time, stop)) break;
-        double next = start + (double)(n_steps + 1) * interval;
+        double regular = start + (double)(n_steps + 1) * interval, next = regular;
         double event = s ? next_event(s, time) : INFINITY;
         /* The FMU can handle variable communication steps: an input event between two output
          * points is a communication point of its own. */
@@ -422,6 +434,8 @@ static int run_case(const Api *api, const char *guid, char **argv) {
         CHECK(api->do_step(c, time, next - time, 1));
         time = next;
         CHECK(record(out, api, c, time, outs, n_out));
+        /* As fmpy counts: an event's step leaves the next regular point where it was. */
+        if (isclose(time, regular)) n_steps++;
     }
     fclose(out);
     CHECK(api->terminate(c));

@@ -147,6 +147,9 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
                     continue
                 i = call[1] % len(states)
                 s.setFMUstate(states[i])
+                if call[2:] == ["refused"]:
+                    # A regression's crafted state must stay refused, or its check has moved.
+                    violations.append(f"call {k}: setFMUstate accepted a state the sequence expects refused")
                 state, t = saved_meta[i]
                 continue
             elif name == "freeFMUstate":

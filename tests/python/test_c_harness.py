@@ -4,20 +4,21 @@ import pathlib
 import re
 import shutil
 import subprocess
+import sys
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+import c_harness  # noqa: E402
+
 LIB = ROOT / "target" / "release" / "libgeardyn.so"
 
 
 @pytest.fixture(scope="module")
-def harness(tmp_path_factory):
-    gcc = shutil.which("gcc") or shutil.which("cc")
-    if gcc is None:
-        pytest.skip("no C compiler")
-    exe = tmp_path_factory.mktemp("c") / "harness"
-    subprocess.run([gcc, "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(exe), str(ROOT / "tests" / "c" / "harness.c"), "-ldl", "-lpthread"], check=True)
+def harness():
+    # The same build as every platform's (scripts/c_harness.py: its flags, its folder).
+    exe = c_harness.build("linux64")
     guid = re.search(r'guid="([^"]+)"', (ROOT / "modelDescription" / "modelDescription.xml").read_text()).group(1)
     return [str(exe), str(LIB), guid]
 

@@ -1,6 +1,7 @@
-"""The cross-check kit (scripts/cross_check.py): the vendor tree passes fmpy's validator, two
-independent importers pass against the references and agree bit for bit, the references equal
-the committed ones byte for byte, and the guards bite."""
+"""The cross-check kit (scripts/cross_check.py): the vendor tree passes fmpy's validator, three
+independent importers pass against the references and agree bit for bit, win64 and aarch64-linux
+give linux64's bytes, the references equal the committed ones byte for byte, and the guards
+bite."""
 import filecmp
 import pathlib
 import shutil
@@ -60,6 +61,23 @@ def test_the_three_importers_pass_and_agree_bit_for_bit(tree, case):
     assert xc.same_values(fmpy_out, harness_out), f"{case}: fmpy and the C harness differ"
 
 
+def test_the_c_harness_steps_as_fmpy_does_around_an_input_event_between_output_points(tree, tmp_path):
+    # The torque step half an output interval after 0.1 s: fmpy makes the event a communication
+    # point of its own and keeps the next regular point, and so must the harness.
+    case = "SetB_SpeedRampTorqueStep"
+    d = tmp_path / case
+    shutil.copytree(case_dir(tree[0], case), d)
+    names, rows = xc._speed_ramp_torque_step()
+    event = 0.1 + 0.5 * xc.OPT["StepSize"]
+    rows = [(event if r[0] == 0.1 else r[0],) + tuple(r[1:]) for r in rows]
+    xc.write_csv(d / f"{case}_in.csv", ["time"] + names, list(zip(*rows)))
+    fmpy_names, cols = xc.run_fmpy(d / f"{case}.fmu", (names, rows))
+    xc.write_csv(tmp_path / "fmpy.csv", fmpy_names, cols)
+    xc.run_harness("linux64", d, case, (names, rows), tmp_path / "harness.csv", tmp_path)
+    assert len(cols[0]) == 1602 and event in list(cols[0])
+    assert xc.same_values(tmp_path / "fmpy.csv", tmp_path / "harness.csv")
+
+
 @pytest.mark.parametrize("case", CASES)
 @pytest.mark.parametrize("platform", xc.EMULATED)
 def test_every_platform_gives_linux64s_bytes(tree, case, platform):
@@ -89,7 +107,7 @@ def test_references_equal_the_committed_ones_byte_for_byte(tree, case):
 @pytest.mark.parametrize("release", sorted(xc.LEGACY))
 def test_earlier_releases_references_are_reproduced_with_their_solver_settings(tree, case, release, tmp_path):
     # 0.1.0 stepped at second order with 2.5 us: solver.order = 2 and that step give its
-    # references back, so a regression suite pinned to it keeps passing. Up to 0.5.0 byte for
+    # references back, so a regression suite pinned to it keeps passing. Up to 0.4.0 byte for
     # byte; 0.5.0's own maths (src/maths.rs) moved the last bits, so now to LEGACY_TOLERANCE.
     fresh = xc.legacy_reference(case, release, tmp_path)
     committed = xc.REFERENCE_DIR / release / f"{case}_ref.csv"

@@ -141,3 +141,49 @@ def test_reloading_the_dll_100_times_under_wine_stays_flat(tmp_path):
     grown = int(re.search(r"grew by (-?\d+) KiB", text).group(1))
     print(text)
     assert grown < 512, text
+
+
+def every_output(fmu, platform, work):
+    """0.2 s of an FMU at 1.25e-4 s on its defaults through the C harness on a platform, every
+    Real and Integer output and calculated parameter recorded: the bytes of its CSV."""
+    work.mkdir(parents=True, exist_ok=True)
+    from fmpy import read_model_description
+
+    lib, guid, resources = c_harness.extract(fmu, platform, work / platform)
+    md = read_model_description(str(fmu))
+    names = [f"output {v.name} {v.valueReference} {'R' if v.type == 'Real' else 'I'}" for v in md.modelVariables
+             if v.causality in ("output", "calculatedParameter") and v.type in ("Real", "Integer", "Enumeration")]
+    (work / "vars.txt").write_text("\n".join(names) + "\n")
+    (work / "opt.txt").write_text("StartTime,0.0\nStopTime,0.2\nStepSize,0.000125\nRelTol,1e-06\n")
+    out = work / f"{platform}.csv"
+    host = lambda p: c_harness.host_path(platform, p)  # noqa: E731
+    rc, text = c_harness.run(platform, lib, guid, ["case", c_harness.resource_uri(platform, resources), host(work / "opt.txt"), "-",
+                                                   host(work / "vars.txt"), host(out)])
+    assert rc == 0, text
+    return out.read_bytes(), len(names)
+
+
+@pytest.fixture(scope="module")
+def gear_case(tmp_path_factory):
+    """GearDyn with a fault and a short settling time, so that 0.2 s completes two revolutions
+    of the average and every sa.* indicator (fm0, energy ratio, m6a, m8a too) is computed."""
+    import cross_check as xc
+
+    fmu = tmp_path_factory.mktemp("gear") / "GearDyn_F3.fmu"
+    xc.pack_case(fmu, {"fault.diameter": 3e-3, "sa.settle_time": 0.02, "seed": 7})
+    return fmu
+
+
+@pytest.mark.parametrize("model", ["GearDyn", "Motor", "Brake"])
+@pytest.mark.parametrize("platform", c_harness.EMULATED)
+def test_every_output_of_every_model_is_linux64s_bytes_on_each_emulated_platform(model, platform, gear_case, tmp_path):
+    fmu = gear_case if model == "GearDyn" else FMUS / f"{model}.fmu"
+    native, n = every_output(fmu, "linux64", tmp_path / "native")
+    emulated, _ = every_output(fmu, platform, tmp_path / "emulated")
+    assert n > 10 and native.count(b"\n") == 1602
+    assert emulated == native, f"{model} on {platform}: the outputs differ from linux64's"
+    if model == "GearDyn":
+        # The indicators were computed: the last row's sa.fm0 and sa.m8a are not zero.
+        header, last = native.decode().splitlines()[0].split(","), native.decode().splitlines()[-1].split(",")
+        for name in ("sa.fm0", "sa.energy_ratio", "sa.m6a", "sa.m8a"):
+            assert float(last[header.index(name)]) != 0.0, name
