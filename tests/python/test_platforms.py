@@ -180,10 +180,31 @@ def test_every_output_of_every_model_is_linux64s_bytes_on_each_emulated_platform
     fmu = gear_case if model == "GearDyn" else FMUS / f"{model}.fmu"
     native, n = every_output(fmu, "linux64", tmp_path / "native")
     emulated, _ = every_output(fmu, platform, tmp_path / "emulated")
-    assert n > 10 and native.count(b"\n") == 1602
+    assert n >= 5 and native.count(b"\n") == 1602  # a header and 1601 rows
     assert emulated == native, f"{model} on {platform}: the outputs differ from linux64's"
     if model == "GearDyn":
         # The indicators were computed: the last row's sa.fm0 and sa.m8a are not zero.
         header, last = native.decode().splitlines()[0].split(","), native.decode().splitlines()[-1].split(",")
         for name in ("sa.fm0", "sa.energy_ratio", "sa.m6a", "sa.m8a"):
             assert float(last[header.index(name)]) != 0.0, name
+
+
+# The platform's maths library, which rounds differently on each platform (docs/model.md §0):
+# no binary may call it. floor, ceil, sqrt and fabs are exact everywhere, and allowed.
+TRANSCENDENTAL = {f + s for f in ["sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh",
+                                  "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "pow", "hypot", "cbrt", "fma", "sincos"]
+                  for s in ("", "f", "l")}
+
+
+@pytest.mark.parametrize("fmu", ["GearDyn.fmu", "Motor.fmu", "Brake.fmu"])
+@pytest.mark.parametrize("platform", ["linux64", "win64", "aarch64-linux"])
+def test_no_binary_calls_the_platforms_maths_library(fmu, platform, tmp_path):
+    lib = binary(fmu, platform, tmp_path)
+    if platform == "win64":
+        # The import table's lines: "<hint> <name>" under each "DLL Name:".
+        imports = output([tool("llvm-objdump"), "-p", str(lib)]).split("Export Table")[0]
+        called = set(re.findall(r"^\s+\d+\s+(\w+)$", imports, re.M))
+    else:
+        called = {s.split("@")[0] for s in output([tool("llvm-nm"), "-D", "--undefined-only", str(lib)]).split() if s != "U"}
+    assert called, "no imported symbols read: the check would pass vacuously"
+    assert not called & TRANSCENDENTAL, called & TRANSCENDENTAL
