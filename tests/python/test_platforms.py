@@ -208,3 +208,8 @@ def test_no_binary_calls_the_platforms_maths_library(fmu, platform, tmp_path):
         called = {s.split("@")[0] for s in output([tool("llvm-nm"), "-D", "--undefined-only", str(lib)]).split() if s != "U"}
     assert called, "no imported symbols read: the check would pass vacuously"
     assert not called & TRANSCENDENTAL, called & TRANSCENDENTAL
+    if platform == "linux64":
+        # nalgebra hands products of large dynamic matrices to matrixmultiply, whose kernels are
+        # picked by the CPU at run time (FMA, AVX, NEON): the models must never reach it.
+        symbols = output([tool("llvm-nm"), "--defined-only", str(lib)])
+        assert "matrixmultiply" not in symbols and len(symbols) > 1000
