@@ -45,7 +45,9 @@ def build(platform):
     d = folder(platform)
     exe = d / ("harness.exe" if platform == "win64" else "harness")
     stamp = d / "build.stamp"
-    key = hashlib.sha256(repr(FLAGS).encode() + SOURCE.read_bytes() + SOURCE.with_name("bcryptprimitives.c").read_bytes()).hexdigest()
+    version = subprocess.run([cc, "--version"], capture_output=True, text=True).stdout
+    key = hashlib.sha256((repr(FLAGS) + platform + version).encode() + SOURCE.read_bytes()
+                         + SOURCE.with_name("bcryptprimitives.c").read_bytes() + pathlib.Path(__file__).read_bytes()).hexdigest()
     if not exe.exists() or not stamp.exists() or stamp.read_text() != key:
         if platform == "win64":
             subprocess.run([cc, *FLAGS, "-D__USE_MINGW_ANSI_STDIO=1", "-o", str(exe), str(SOURCE)], check=True)

@@ -201,10 +201,13 @@ def largest_deviation(a_csv, b_csv):
     assert a.dtype.names == b.dtype.names and a.shape == b.shape, "different names or rows"
     worst = (0.0, "")
     for n in a.dtype.names:
-        if not np.array_equal(np.isfinite(a[n]), np.isfinite(b[n])):
-            return (float("inf"), n)  # a NaN or infinity where the other has a number
-        scale = max(np.ptp(a[n]), np.abs(a[n]).max()) or 1.0
-        worst = max(worst, (float(np.nanmax(np.abs(a[n] - b[n])) / scale), n))
+        finite = np.isfinite(a[n])
+        if not np.array_equal(finite, np.isfinite(b[n])) or not np.array_equal(a[n][~finite], b[n][~finite], equal_nan=True):
+            return (float("inf"), n)  # a NaN or infinity where the other has something else
+        x, y = a[n][finite], b[n][finite]
+        if x.size:
+            scale = max(np.ptp(x), np.abs(x).max()) or 1.0
+            worst = max(worst, (float(np.abs(x - y).max() / scale), n))
     return worst
 
 

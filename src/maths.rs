@@ -15,7 +15,8 @@ pub use libm::log as ln;
 pub use libm::{acos, asin, atan, atan2, cos, exp, hypot, log2, pow, sin, tan};
 
 /// x^n by repeated squaring: the algorithm of compiler-builtins' `__powidf2` and of LLVM's
-/// expansion of a constant exponent, so the bits `f64::powi` gives on linux64, on every target.
+/// expansion of a constant exponent, so the bits `f64::powi` gives at run time on linux64, on
+/// every target. (With both arguments constant LLVM folds `f64::powi` with the host's `pow`.)
 pub fn powi(x: f64, n: i32) -> f64 {
     let (mut a, mut b, mut r) = (x, n.unsigned_abs(), 1.0);
     loop {

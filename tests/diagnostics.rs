@@ -169,24 +169,60 @@ fn the_transform_is_the_dft_for_powers_of_two_and_other_lengths_and_inverts() {
     // Radix 2 (16, 1024) and Bluestein (others, 1023 = 3 x 11 x 31, and a prime, 17).
     for n in [1, 2, 3, 16, 17, 100, 1000, 1023, 1024] {
         let x = noise(n, n as u64);
-        let scale = x.iter().map(|v| v.abs()).sum::<f64>();
+        // Against the L2 norm: a correct transform stays near 5e-15 of it at every length up to
+        // 65536; an unreduced chirp angle (Bluestein) reaches 6.5e-13 at n = 1000.
+        let l2 = x.iter().map(|v| v * v).sum::<f64>().sqrt();
         let fast = forward(&x);
         for (k, (f, (re, im))) in fast.iter().zip(naive_dft(&x)).enumerate() {
             let err = (f.re - re).abs().max((f.im - im).abs());
-            assert!(err < 1e-13 * scale, "n = {n}, order {k}: {f:?} against ({re}, {im}), error {err:e}");
+            assert!(err < 2e-14 * l2, "n = {n}, order {k}: {f:?} against ({re}, {im}), error {err:e}");
         }
         let back = inverse_real(&fast);
         let worst = x.iter().zip(&back).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        assert!(worst < 1e-13 * scale / n as f64 + 1e-15, "n = {n}: inverse off by {worst:e}");
+        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(worst < 1e-14 * peak, "n = {n}: inverse off by {worst:e}");
+    }
+}
+
+#[test]
+fn long_bluestein_and_radix_2_transforms_give_a_known_spectrum() {
+    use geardyn::diagnostics::spectrum::forward;
+    // Too long for the definition's O(n^2): sinusoids of whole orders, whose spectrum is known.
+    // 65535 and 32769 take Bluestein's path (65535 points is sa.points_per_revolution's maximum
+    // less one), 65536 radix 2.
+    for n in [32769usize, 65535, 65536] {
+        let tones = [(3usize, 1.0, 0.3), (49, 0.5, -1.1), (1234, 0.25, 2.0)];
+        let x: Vec<f64> = (0..n)
+            .map(|j| tones.iter().map(|&(m, a, phase)| a * maths::cos(2.0 * PI * ((m * j) % n) as f64 / n as f64 + phase)).sum())
+            .collect();
+        let l2 = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let spec = forward(&x);
+        for (k, c) in spec.iter().enumerate() {
+            // X_m = (n / 2) a e^(i phase), X_(n-m) its conjugate, every other order zero.
+            let (re, im) = tones.iter().fold((0.0, 0.0), |(re, im), &(m, a, phase)| {
+                let h = 0.5 * n as f64 * a;
+                if k == m {
+                    (re + h * maths::cos(phase), im + h * maths::sin(phase))
+                } else if k == n - m {
+                    (re + h * maths::cos(phase), im - h * maths::sin(phase))
+                } else {
+                    (re, im)
+                }
+            });
+            // An FFT's error grows as eps log2(n) |X|_2, and |X|_2 = sqrt(n) |x|_2 (Parseval).
+            let err = (c.re - re).abs().max((c.im - im).abs());
+            let bound = 1e-15 * maths::log2(n as f64) * (n as f64).sqrt() * l2;
+            assert!(err < bound, "n = {n}, order {k}: {c:?} against ({re}, {im}), error {err:e} > {bound:e}");
+        }
     }
 }
 
 #[test]
 fn the_indicators_of_the_largest_allowed_average_are_computed_in_n_log_n() {
-    // 65536 points, 5 teeth (sa.points_per_revolution's maximum, gear.teeth's minimum): with a
+    // 65535 points, 5 teeth (about sa.points_per_revolution's maximum, gear.teeth's minimum): with a
     // DFT sum per order this took 22 s a revolution; as a transform, well under a second. No
     // timing is asserted (the machine is shared): the test is that it finishes and is finite.
-    let n = 65536;
+    let n = 65535; // Bluestein's path, the slower one
     let x: Vec<f64> =
         (0..n).map(|j| maths::sin(2.0 * PI * 5.0 * j as f64 / n as f64) + 0.1 * maths::sin(2.0 * PI * 3.0 * j as f64 / n as f64)).collect();
     let ind = indicators(&x, 5);

@@ -21,7 +21,8 @@ fn uri_to_path_text(uri: &str, windows: bool) -> Option<String> {
     let (rest, host) = match uri.strip_prefix("file://") {
         // file://localhost/p and file:///p both name /p; file://server/share/p names a share.
         Some(r) => {
-            let r = r.strip_prefix("localhost").unwrap_or(r);
+            let authority = &r[..r.find('/').unwrap_or(r.len())];
+            let r = if authority.eq_ignore_ascii_case("localhost") { &r[authority.len()..] } else { r };
             (r, !r.starts_with('/'))
         }
         None => (uri.strip_prefix("file:")?, false),
@@ -152,5 +153,7 @@ mod tests {
         // A Windows share: a UNC path there, another machine's file elsewhere.
         assert_eq!(uri_to_path_text("file://server/share/r", true).as_deref(), Some("//server/share/r"));
         assert_eq!(uri_to_path_text("file://server/share/r", false), None);
+        assert_eq!(uri_to_path_text("file://LOCALHOST/C:/x", true).as_deref(), Some("C:/x"));
+        assert_eq!(uri_to_path_text("file://localhostx/s/r", true).as_deref(), Some("//localhostx/s/r"));
     }
 }

@@ -46,6 +46,9 @@ fn is_mesh_related(k: usize, mesh_order: usize, sidebands: usize) -> bool {
 
 fn filtered(spec: &[Complex], mesh_order: usize, keep: Keep) -> Vec<f64> {
     let n = spec.len();
+    if n == 0 {
+        return Vec::new();
+    }
     let mut s = spec.to_vec();
     for k in 0..=n / 2 {
         let shaft = (1..=SHAFT_ORDERS).contains(&k);
@@ -80,7 +83,10 @@ pub fn regular(x: &[f64], mesh_order: usize) -> Vec<f64> {
 
 /// FM0 = peak-to-peak / sum of the mesh harmonics' amplitudes (Stewart 1977).
 pub fn fm0(x: &[f64], mesh_order: usize) -> f64 {
-    let spec = spectrum::forward(x);
+    fm0_of(x, &spectrum::forward(x), mesh_order)
+}
+
+fn fm0_of(x: &[f64], spec: &[Complex], mesh_order: usize) -> f64 {
     let n = x.len();
     let amplitude: f64 = (1..)
         .map(|h| h * mesh_order)
@@ -93,16 +99,18 @@ pub fn fm0(x: &[f64], mesh_order: usize) -> f64 {
 
 /// All indicators of one SA.
 pub fn indicators(x: &[f64], mesh_order: usize) -> Indicators {
-    let d = difference(x, mesh_order);
+    // One transform serves the difference signal, FM0 and the regular signal.
+    let spec = spectrum::forward(x);
+    let d = filtered(&spec, mesh_order, Keep::Without { sidebands: DIFFERENCE_SIDEBANDS });
     Indicators {
         rms: rms(x),
         kurtosis: kurtosis(x),
         crest_factor: crest_factor(x),
-        fm0: fm0(x, mesh_order),
+        fm0: fm0_of(x, &spec, mesh_order),
         fm4: kurtosis(&d),
         m6a: normalised_moment(&d, 6),
         m8a: normalised_moment(&d, 8),
-        energy_ratio: rms(&d) / rms(&regular(x, mesh_order)),
+        energy_ratio: rms(&d) / rms(&filtered(&spec, mesh_order, Keep::Regular)),
     }
 }
 

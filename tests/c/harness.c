@@ -315,9 +315,30 @@ static int read_series(const char *path, const Var *inputs, int n_inputs, Series
             fprintf(stderr, "%s: more than %d rows\n", path, MAX_ROWS);
             return 0;
         }
-        char *p = line;
-        s->t[s->rows] = strtod(p, &p);
-        for (int c = 0; c < s->cols; c++) s->v[c][s->rows] = strtod(p + 1, &p);
+        if (!strchr(line, '\n') && !feof(f)) {
+            fprintf(stderr, "%s: a line longer than %d characters\n", path, LINE);
+            return 0;
+        }
+        char *p = line, *end;
+        s->t[s->rows] = strtod(p, &end);
+        for (int c = 0; c <= s->cols; c++) {
+            if (end == p) {
+                fprintf(stderr, "%s row %d: not a number in column %d\n", path, s->rows + 2, c + 1);
+                return 0;
+            }
+            p = end;
+            if (c == s->cols) break;
+            if (*p != ',') {
+                fprintf(stderr, "%s row %d: %d columns expected\n", path, s->rows + 2, s->cols + 1);
+                return 0;
+            }
+            p++;
+            s->v[c][s->rows] = strtod(p, &end);
+        }
+        if (*p != '\n' && *p != '\r' && *p != 0) {
+            fprintf(stderr, "%s row %d: more than %d columns\n", path, s->rows + 2, s->cols + 1);
+            return 0;
+        }
         s->rows++;
     }
     fclose(f);
@@ -382,7 +403,7 @@ static int run_case(const Api *api, const char *guid, char **argv) {
     char kind[16], type[4];
     Var v;
     while (vf && fscanf(vf, "%15s %127s %u", kind, v.name, &v.vr) == 3) {
-        if (n_out == MAX_VARS || n_in == MAX_INPUTS) {
+        if (strcmp(kind, "output") == 0 ? n_out == MAX_VARS : n_in == MAX_INPUTS) {
             fprintf(stderr, "%s: more than %d outputs or %d inputs\n", vars_file, MAX_VARS, MAX_INPUTS);
             return 2;
         }

@@ -52,3 +52,17 @@ def test_valgrind_memcheck_finds_no_leak_and_no_error(harness, mode):
     summary = {k: int(v.replace(",", "")) for k, v in re.findall(r"(definitely lost|indirectly lost): ([\d,]+) bytes", text)}
     errors = int(re.search(r"ERROR SUMMARY: (\d+) errors", text).group(1))
     assert errors == 0 and summary.get("definitely lost", 0) == 0 and summary.get("indirectly lost", 0) == 0, text[-3000:]
+
+
+@pytest.mark.parametrize("rows, message", [("0.0,251.3,10.0\n0.1,251.3\n", "columns expected"),
+                                           ("0.0,251.3,10.0\n0.1,251.3,10.0,7\n", "more than 3 columns"),
+                                           ("0.0,251.3,10.0\n0.1,x,10.0\n", "not a number")])
+def test_the_case_mode_refuses_a_malformed_input_series(tmp_path, rows, message):
+    # A short row must not read the previous line's leftovers as its values.
+    lib, guid, resources = c_harness.extract(ROOT / "target" / "fmu" / "GearDyn.fmu", "linux64", tmp_path / "fmu")
+    (tmp_path / "in.csv").write_text("time,motor.speed,brake.torque\n" + rows)
+    (tmp_path / "opt.txt").write_text("StartTime,0.0\nStopTime,0.01\nStepSize,0.001\nRelTol,1e-06\n")
+    (tmp_path / "vars.txt").write_text("input motor.speed 1\ninput brake.torque 2\noutput mesh.force 216 R\n")
+    rc, text = c_harness.run("linux64", lib, guid, ["case", c_harness.resource_uri("linux64", resources), tmp_path / "opt.txt",
+                                                    tmp_path / "in.csv", tmp_path / "vars.txt", tmp_path / "out.csv"])
+    assert rc == 2 and message in text, text

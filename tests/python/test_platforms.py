@@ -170,7 +170,8 @@ def gear_case(tmp_path_factory):
     import cross_check as xc
 
     fmu = tmp_path_factory.mktemp("gear") / "GearDyn_F3.fmu"
-    xc.pack_case(fmu, {"fault.diameter": 3e-3, "sa.settle_time": 0.02, "seed": 7})
+    # 1000 points a revolution: the indicators' transform takes its Bluestein path, not radix 2.
+    xc.pack_case(fmu, {"fault.diameter": 3e-3, "sa.settle_time": 0.02, "seed": 7, "sa.points_per_revolution": 1000})
     return fmu
 
 
@@ -192,24 +193,33 @@ def test_every_output_of_every_model_is_linux64s_bytes_on_each_emulated_platform
 # The platform's maths library, which rounds differently on each platform (docs/model.md §0):
 # no binary may call it. floor, ceil, sqrt and fabs are exact everywhere, and allowed.
 TRANSCENDENTAL = {f + s for f in ["sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh",
-                                  "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "pow", "hypot", "cbrt", "fma", "sincos"]
-                  for s in ("", "f", "l")}
+                                  "exp", "exp2", "exp10", "expm1", "log", "log2", "log10", "log1p", "pow", "hypot", "cbrt", "fma",
+                                  "sincos"]
+                  for s in ("", "f", "l")} | {"__sincos_stret", "__exp10"}
 
 
-@pytest.mark.parametrize("fmu", ["GearDyn.fmu", "Motor.fmu", "Brake.fmu"])
-@pytest.mark.parametrize("platform", ["linux64", "win64", "aarch64-linux"])
+@pytest.mark.parametrize("fmu", sorted(MODELS))
+@pytest.mark.parametrize("platform", sorted(PLATFORMS))
 def test_no_binary_calls_the_platforms_maths_library(fmu, platform, tmp_path):
     lib = binary(fmu, platform, tmp_path)
+    nm = tool("llvm-nm")
     if platform == "win64":
-        # The import table's lines: "<hint> <name>" under each "DLL Name:".
+        # mingw links its maths into the DLL from libmingwex (sin, pow, ... as defined symbols),
+        # and could import msvcrt's: neither may be there.
         imports = output([tool("llvm-objdump"), "-p", str(lib)]).split("Export Table")[0]
         called = set(re.findall(r"^\s+\d+\s+(\w+)$", imports, re.M))
+        defined = set(re.findall(r" [TtDd] (\S+)$", output([nm, "--defined-only", str(lib)]), re.M))
+        assert len(defined) > 1000, "the DLL's symbol table is missing: the check would pass vacuously"
+        called |= defined
+    elif platform == "darwin64":
+        called = {s.lstrip("_") for s in output([nm, "-u", "--arch=all", str(lib)]).split() if s.startswith("_")}
+        called |= {"_" + s for s in called}  # __sincos_stret and __exp10 keep one underscore
     else:
-        called = {s.split("@")[0] for s in output([tool("llvm-nm"), "-D", "--undefined-only", str(lib)]).split() if s != "U"}
-    assert called, "no imported symbols read: the check would pass vacuously"
+        called = {s.split("@")[0] for s in output([nm, "-D", "--undefined-only", str(lib)]).split() if s != "U"}
+    assert called, "no symbols read: the check would pass vacuously"
     assert not called & TRANSCENDENTAL, called & TRANSCENDENTAL
     if platform == "linux64":
         # nalgebra hands products of large dynamic matrices to matrixmultiply, whose kernels are
         # picked by the CPU at run time (FMA, AVX, NEON): the models must never reach it.
-        symbols = output([tool("llvm-nm"), "--defined-only", str(lib)])
+        symbols = output([nm, "--defined-only", str(lib)])
         assert "matrixmultiply" not in symbols and len(symbols) > 1000
