@@ -154,14 +154,11 @@ def run_harness(platform, case_dir, case, inputs, out_csv, work):
     fmu = case_dir / f"{case}.fmu"
     unpacked = work / f"{case}-{platform}"
     lib, guid, resources = c_harness.extract(fmu, platform, unpacked)
-    md = (unpacked / "modelDescription.xml").read_text()
-    lines = []
-    for name in OUTPUTS:
-        m = re.search(rf'<ScalarVariable name="{re.escape(name)}" valueReference="(\d+)"[^>]*>\s*<(\w+)', md)
-        lines.append(f"output {name} {m.group(1)} {'I' if m.group(2) in ('Integer', 'Enumeration') else 'R'}")
-    for name in (inputs[0] if inputs else []):
-        m = re.search(rf'<ScalarVariable name="{re.escape(name)}" valueReference="(\d+)"', md)
-        lines.append(f"input {name} {m.group(1)}")
+    from fmpy import read_model_description
+
+    variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    lines = [f"output {n} {variables[n].valueReference} {'R' if variables[n].type == 'Real' else 'I'}" for n in OUTPUTS]
+    lines += [f"input {n} {variables[n].valueReference}" for n in (inputs[0] if inputs else [])]
     vars_file = unpacked / "vars.txt"
     vars_file.write_text("\n".join(lines) + "\n")
     inp = case_dir / f"{case}_in.csv"
