@@ -114,6 +114,26 @@ def run(platform, lib, guid, args, timeout=900):
     return out.returncode, out.stdout + out.stderr
 
 
+def run_case(platform, fmu, opt, inp, outputs, inputs, out_csv, work):
+    """An FMU through the harness's case mode on a platform: StartTime, StopTime, StepSize and
+    RelTol from `opt`, the input series `inp` (None: none) for the variables `inputs`, and the
+    variables `outputs` (Real, Integer or Enumeration) written to `out_csv`."""
+    from fmpy import read_model_description
+
+    work = pathlib.Path(work)
+    lib, guid, resources = extract(fmu, platform, work / f"{pathlib.Path(fmu).stem}-{platform}")
+    variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    lines = [f"output {n} {variables[n].valueReference} {'R' if variables[n].type == 'Real' else 'I'}" for n in outputs]
+    lines += [f"input {n} {variables[n].valueReference}" for n in inputs]
+    vars_file = work / f"{pathlib.Path(fmu).stem}-{platform}" / "vars.txt"
+    vars_file.write_text("\n".join(lines) + "\n")
+    args = ["case", resource_uri(platform, resources), host_path(platform, opt), host_path(platform, inp) if inp else "-",
+            host_path(platform, vars_file), host_path(platform, out_csv)]
+    rc, text = run(platform, lib, guid, args)
+    if rc != 0:
+        raise RuntimeError(f"{fmu} on {platform}: the C harness failed ({rc}): {text[-2000:]}")
+
+
 def main():
     platform, fmu, *args = sys.argv[1:]
     import tempfile

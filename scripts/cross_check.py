@@ -151,23 +151,9 @@ EMULATED = c_harness.EMULATED
 
 def run_harness(platform, case_dir, case, inputs, out_csv, work):
     """The case through the C harness on a platform (under Wine or qemu-user beyond linux64)."""
-    fmu = case_dir / f"{case}.fmu"
-    unpacked = work / f"{case}-{platform}"
-    lib, guid, resources = c_harness.extract(fmu, platform, unpacked)
-    from fmpy import read_model_description
-
-    variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
-    lines = [f"output {n} {variables[n].valueReference} {'R' if variables[n].type == 'Real' else 'I'}" for n in OUTPUTS]
-    lines += [f"input {n} {variables[n].valueReference}" for n in (inputs[0] if inputs else [])]
-    vars_file = unpacked / "vars.txt"
-    vars_file.write_text("\n".join(lines) + "\n")
     inp = case_dir / f"{case}_in.csv"
-    host = lambda p: c_harness.host_path(platform, p)  # noqa: E731
-    args = ["case", c_harness.resource_uri(platform, resources), host(case_dir / f"{case}_ref.opt"),
-            host(inp) if inp.exists() else "-", host(vars_file), host(out_csv)]
-    rc, text = c_harness.run(platform, lib, guid, args)
-    if rc != 0:
-        raise RuntimeError(f"{case} on {platform}: the C harness failed ({rc}): {text[-2000:]}")
+    c_harness.run_case(platform, case_dir / f"{case}.fmu", case_dir / f"{case}_ref.opt", inp if inp.exists() else None,
+                       OUTPUTS, inputs[0] if inputs else [], out_csv, work)
 
 
 def platforms_in(fmu):

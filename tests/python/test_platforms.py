@@ -146,20 +146,14 @@ def test_reloading_the_dll_100_times_under_wine_stays_flat(tmp_path):
 def every_output(fmu, platform, work):
     """0.2 s of an FMU at 1.25e-4 s on its defaults through the C harness on a platform, every
     Real and Integer output and calculated parameter recorded: the bytes of its CSV."""
-    work.mkdir(parents=True, exist_ok=True)
     from fmpy import read_model_description
 
-    lib, guid, resources = c_harness.extract(fmu, platform, work / platform)
-    md = read_model_description(str(fmu))
-    names = [f"output {v.name} {v.valueReference} {'R' if v.type == 'Real' else 'I'}" for v in md.modelVariables
+    work.mkdir(parents=True, exist_ok=True)
+    names = [v.name for v in read_model_description(str(fmu)).modelVariables
              if v.causality in ("output", "calculatedParameter") and v.type in ("Real", "Integer", "Enumeration")]
-    (work / "vars.txt").write_text("\n".join(names) + "\n")
     (work / "opt.txt").write_text("StartTime,0.0\nStopTime,0.2\nStepSize,0.000125\nRelTol,1e-06\n")
     out = work / f"{platform}.csv"
-    host = lambda p: c_harness.host_path(platform, p)  # noqa: E731
-    rc, text = c_harness.run(platform, lib, guid, ["case", c_harness.resource_uri(platform, resources), host(work / "opt.txt"), "-",
-                                                   host(work / "vars.txt"), host(out)])
-    assert rc == 0, text
+    c_harness.run_case(platform, fmu, work / "opt.txt", None, names, [], out, work)
     return out.read_bytes(), len(names)
 
 
