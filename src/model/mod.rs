@@ -9,6 +9,7 @@ pub use geometry::Geometry;
 pub use mesh_stiffness::MeshStiffness;
 pub use parameters::{ContactModel, GearParameters, ParameterError, Parameters, ProfileModel};
 pub mod as_manufactured;
+pub mod contact_normal;
 pub mod corner_contact;
 pub mod gear_flanks;
 pub mod inspection;

@@ -62,6 +62,15 @@ fn expm(a: &M4) -> M4 {
     result
 }
 
+/// `p A` for the oscillator matrix A = [[0, 1], [a10, a11]], given its second row: the products
+/// with A's 0 and 1 left out. The same bits as the full product (x 0 + y is y and x 1 is x, but
+/// for the sign of a zero that only ever meets a non-zero sum), at half its multiplications: the
+/// power series run twelve and sixteen times for every mode of every split step.
+#[inline]
+fn times_oscillator(p: &[[f64; 2]; 2], [a10, a11]: [f64; 2]) -> [[f64; 2]; 2] {
+    [[p[0][1] * a10, p[0][0] + p[0][1] * a11], [p[1][1] * a10, p[1][0] + p[1][1] * a11]]
+}
+
 impl StepCoefficients {
     /// Exact coefficients for step h: closed form where it is well conditioned, else the
     /// matrix exponential (short sub-steps, where the closed form would cancel).
@@ -90,10 +99,7 @@ impl StepCoefficients {
                 i1[r] += p[r][1] * c1;
                 i2[r] += p[r][1] * c2;
             }
-            p = [
-                [p[0][0] * a[0][0] + p[0][1] * a[1][0], p[0][0] * a[0][1] + p[0][1] * a[1][1]],
-                [p[1][0] * a[0][0] + p[1][1] * a[1][0], p[1][0] * a[0][1] + p[1][1] * a[1][1]],
-            ];
+            p = times_oscillator(&p, a[1]);
             hk *= h / (k + 1) as f64;
         }
         StepCoefficients { a: phi, b0: [i1[0] - i2[0], i1[1] - i2[1]], b1: i2 }
@@ -125,10 +131,7 @@ impl StepCoefficients {
                 for (r, row) in r.iter_mut().zip(&p) {
                     *r += row[1] * c;
                 }
-                p = [
-                    [p[0][0] * a[0][0] + p[0][1] * a[1][0], p[0][0] * a[0][1] + p[0][1] * a[1][1]],
-                    [p[1][0] * a[0][0] + p[1][1] * a[1][0], p[1][0] * a[0][1] + p[1][1] * a[1][1]],
-                ];
+                p = times_oscillator(&p, a[1]);
                 hk *= h / (k + 3) as f64;
             }
             r

@@ -2,9 +2,9 @@
 //! brake's rotation; rotations are deviations from the rigid-body rotation the motor drives.
 //! Mass, stiffness (with the mean mesh stiffness), eigenmodes and modal damping.
 
-use crate::maths;
 use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen};
 
+use super::contact_normal::Normal;
 use super::geometry::Geometry;
 use super::parameters::Parameters;
 
@@ -26,29 +26,6 @@ pub const GEAR_TILT_X: usize = 9;
 pub const GEAR_TILT_Y: usize = 10;
 pub const GEAR_ROT: usize = 11;
 pub const BRAKE_ROT: usize = 12;
-
-/// Gradient of a pair's approach with respect to the DOFs, for a contact force along the line
-/// tangent to the pinion base circle at contact angle `psi`, with arm `gear_arm` about the gear
-/// centre: delta = r_bp phi_p - R_g phi_g + (x_p - x_g) sin psi + (y_p - y_g) cos psi.
-/// The mesh's generalised force on the DOFs is -F times this vector.
-pub fn mesh_direction(psi: f64, pinion_base: f64, gear_arm: f64) -> Vec13 {
-    let (s, c) = maths::sin_cos(psi);
-    mesh_direction_sc(s, c, pinion_base, gear_arm)
-}
-
-/// `mesh_direction` from sin psi and cos psi, with any pinion arm (a normal tangent to the gear's
-/// base circle has pinion arm a cos psi - r_bg).
-pub fn mesh_direction_sc(s: f64, c: f64, pinion_arm: f64, gear_arm: f64) -> Vec13 {
-    let mut g = Vec13::zeros();
-    let pinion_base = pinion_arm;
-    g[PINION_X] = s;
-    g[PINION_Y] = c;
-    g[PINION_ROT] = pinion_base;
-    g[GEAR_X] = -s;
-    g[GEAR_Y] = -c;
-    g[GEAR_ROT] = -gear_arm;
-    g
-}
 
 /// Matrices and mass-normalised modes of the system linearised with the mean mesh stiffness.
 pub struct System {
@@ -91,7 +68,7 @@ impl System {
         k[(BRAKE_ROT, BRAKE_ROT)] += ks;
         k[(GEAR_ROT, BRAKE_ROT)] -= ks;
         k[(BRAKE_ROT, GEAR_ROT)] -= ks;
-        let g_nominal = mesh_direction(geo.pressure_angle, geo.pinion.base, geo.gear.base);
+        let g_nominal = Normal::from_angle(geo.pressure_angle, geo.pinion.base, geo.gear.base).direction();
         let k_mean = k + mean_mesh_stiffness * g_nominal * g_nominal.transpose();
         let (modes, omega) = Self::modes(&mass, &k_mean);
         let forced = [PINION_X, PINION_Y, PINION_ROT, GEAR_X, GEAR_Y, GEAR_ROT, BRAKE_ROT];

@@ -2,27 +2,6 @@
 //! and offsets (docs/model.md §5), their participation in the modes, and reports of them.
 
 use super::*;
-use crate::maths;
-
-/// A contact normal: its angle psi to the pitch-circle tangent (as sin and cos) and its arms
-/// about both centres.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Normal {
-    pub sin: f64,
-    pub cos: f64,
-    pub pinion_arm: f64,
-    pub gear_arm: f64,
-}
-
-impl Normal {
-    pub(super) fn from_angle(psi: f64, pinion_arm: f64, gear_arm: f64) -> Self {
-        let (sin, cos) = maths::sin_cos(psi);
-        Normal { sin, cos, pinion_arm, gear_arm }
-    }
-    pub(super) fn direction(&self) -> Vec13 {
-        mesh_direction_sc(self.sin, self.cos, self.pinion_arm, self.gear_arm)
-    }
-}
 
 /// Everything the contact law needs at one mesh position. Slot i holds the pair m = i - 1 base
 /// pitches older than the newest pair inside the path, so slots shift with the mesh index exactly
@@ -51,15 +30,6 @@ impl MeshPosition {
             fault_error: 0.0,
         }
     }
-}
-
-/// The DOFs a contact normal involves, in the order `in_plane_approach` reads them.
-pub(super) const IN_PLANE: [usize; 6] = [PINION_X, PINION_Y, PINION_ROT, GEAR_X, GEAR_Y, GEAR_ROT];
-
-/// Approach along a normal from the in-plane displacements (the gradient of `mesh_direction`).
-#[inline]
-pub(super) fn in_plane_approach(n: &Normal, q: &[f64; 6]) -> f64 {
-    n.sin * (q[0] - q[3]) + n.cos * (q[1] - q[4]) + n.pinion_arm * q[2] - n.gear_arm * q[5]
 }
 
 /// Zone of a pair at travel-space position x = s - s_start.
@@ -196,17 +166,6 @@ impl Simulation {
         }
     }
 
-    /// Participation of each active mode in a contact normal: delta = sin psi (x_p - x_g) +
-    /// cos psi (y_p - y_g) + R_p phi_p - R_g phi_g (the same gradient as `mesh_direction`).
-    pub(super) fn participation(&self, nrm: &Normal, out: &mut [f64; NDOF]) {
-        let (s, c) = (nrm.sin, nrm.cos);
-        let r = &self.rows;
-        for a in 0..self.modes.len() {
-            out[a] = s * (r[PINION_X][a] - r[GEAR_X][a]) + c * (r[PINION_Y][a] - r[GEAR_Y][a]) + nrm.pinion_arm * r[PINION_ROT][a]
-                - nrm.gear_arm * r[GEAR_ROT][a];
-        }
-    }
-
     /// Modal participation of every present normal (the nominal one precomputed).
     pub(super) fn participations(&self, pos: &MeshPosition) -> [[f64; NDOF]; MAX_DIRS] {
         let mut c = [[0.0; NDOF]; MAX_DIRS];
@@ -215,10 +174,11 @@ impl Simulation {
     }
 
     pub(super) fn participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut [[f64; NDOF]; MAX_DIRS]) {
-        c[NOMINAL][..self.modes.len()].copy_from_slice(&self.b_nom);
+        let na = self.modal.na;
+        c[NOMINAL][..na].copy_from_slice(&self.modal.b_nom[..na]);
         for d in 1..MAX_DIRS {
             if present[d] {
-                self.participation(&normals[d], &mut c[d]);
+                self.modal.participation(&normals[d], &mut c[d]);
             }
         }
     }

@@ -10,12 +10,12 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
+use super::contact_normal::{Normal, IN_PLANE};
 use super::corner_contact::{CornerContact, COS, GAP, GEAR_ARM, PINION_ARM, SIN};
 use super::geometry::Geometry;
 use super::inspection::GearInspection;
 use super::mesh_force::{self, ContactLaw, Coupling, Pair, PairKind, Piece, Solution, APPROACH, FAULT, MAX_DIRS, NOMINAL, RECESS};
 use super::mesh_stiffness::MeshStiffness;
-use super::modal_step::StepCoefficients;
 use super::parameters::{check_ranges, ParameterError, Parameters};
 use super::profile_deviation::ProfileDeviations;
 use super::system::*;
@@ -24,14 +24,15 @@ use super::tooth_fault::{ToothFault, NO_CONTACT};
 mod build_cache;
 mod events;
 mod mesh;
+mod modal_integrator;
 mod outputs;
 mod step;
 
 pub use build_cache::clear_build_cache;
-use mesh::{in_plane_approach, MeshPosition, EMPTY, IN_PLANE};
-pub use mesh::{Normal, PairReport};
+pub use mesh::PairReport;
+use mesh::{MeshPosition, EMPTY};
+use modal_integrator::{EndWeights, ModalIntegrator, StepCache};
 pub use step::internal_steps;
-use step::StepCache;
 
 /// Inputs of docs/model.md §8, held constant over an interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -152,13 +153,8 @@ pub struct Simulation {
     system: std::sync::Arc<System>,
     law: ContactLaw,
     ratio: f64,
-    // Per active mode: participation in the nominal mesh direction, the brake torque, the
-    // motor-speed jump, and rows of the physical DOFs the outputs and the other normals need.
-    modes: Vec<usize>,
-    b_nom: Vec<f64>,
-    b_brake: Vec<f64>,
-    b_speed: Vec<f64>,
-    rows: [Vec<f64>; NDOF],
+    /// The active modes, their participations and their step coefficients.
+    modal: ModalIntegrator,
     // Boxed: refilled in place when the step length changes; the step loop only borrows it.
     cache: Option<Box<StepCache>>,
     /// Coefficients of the pieces of a split step, filled in place.
@@ -211,18 +207,7 @@ impl Simulation {
             None => [0.0, 0.0, geo.length, geo.length],
         };
         let geo_pb = geo.base_pitch;
-        let modes = system.active.clone();
-        let col = |f: &dyn Fn(usize) -> f64| modes.iter().map(|&i| f(i)).collect::<Vec<_>>();
-        let phi = &system.modes;
-        let b_nom = col(&|i| phi.column(i).dot(&system.g_nominal));
-        let b_brake = col(&|i| -phi[(BRAKE_ROT, i)]);
-        // Mass-weighted participation of the rigid rotation: a motor speed step changes the
-        // deviation velocities by -d_omega (pinion) and -d_omega z_p/z_g (gear, brake).
-        let b_speed = col(&|i| {
-            system.mass[PINION_ROT] * phi[(PINION_ROT, i)]
-                + ratio * (system.mass[GEAR_ROT] * phi[(GEAR_ROT, i)] + system.mass[BRAKE_ROT] * phi[(BRAKE_ROT, i)])
-        });
-        let rows = std::array::from_fn(|d| col(&|i| phi[(d, i)]));
+        let modal = ModalIntegrator::new(&system, ratio);
         let state = State {
             time: 0.0,
             motor_angle: 0.0,
@@ -250,11 +235,7 @@ impl Simulation {
             system,
             law,
             ratio,
-            modes,
-            b_nom,
-            b_brake,
-            b_speed,
-            rows,
+            modal,
             cache: None,
             piece: Some(Box::new(StepCache::empty())),
             bounds,
@@ -340,7 +321,7 @@ impl Simulation {
     /// base pitch, and the bodies within a physical bound of their rigid motion (10 mm, 1 rad,
     /// 1e4 m/s or rad/s; far beyond any deflection the model makes). For states from bytes.
     pub fn check_state(&self, s: &State) -> Result<(), String> {
-        let na = self.modes.len();
+        let na = self.modal.na;
         let nums = [
             s.time,
             s.motor_angle,
@@ -362,7 +343,7 @@ impl Simulation {
         if s.history_step < 0.0 {
             return Err(format!("the state's last step length {} s is negative", s.history_step));
         }
-        if s.eta[na..].iter().chain(&s.eta_dot[na..]).any(|&x| x != 0.0) {
+        if s.eta[na..].iter().chain(&s.eta_dot[na..]).chain(&s.mesh_modal[na..]).chain(&s.mesh_modal_prev[na..]).any(|&x| x != 0.0) {
             return Err("the state moves modes that no force reaches".into());
         }
         // The inputs the state was stepped with: a speed jump from an absurd one would be absurd.
@@ -382,7 +363,7 @@ impl Simulation {
             return Err("the state holds mesh forces or approaches beyond the physical bounds (1e10 N, 1 m)".into());
         }
         for d in 0..NDOF {
-            let (q, v) = (self.dof(d, &s.eta), self.dof(d, &s.eta_dot));
+            let (q, v) = (self.modal.dof(d, &s.eta), self.modal.dof(d, &s.eta_dot));
             let bound = if matches!(d, PINION_ROT | GEAR_ROT | BRAKE_ROT | PINION_TILT_X | PINION_TILT_Y | GEAR_TILT_X | GEAR_TILT_Y) {
                 1.0
             } else {

@@ -5,22 +5,10 @@ use super::*;
 use crate::maths;
 
 impl Simulation {
-    /// Physical displacement of a DOF from the modal state.
-    pub(super) fn dof(&self, d: usize, modal: &[f64; NDOF]) -> f64 {
-        self.rows[d].iter().zip(modal).map(|(r, m)| r * m).sum()
-    }
-
     /// Modal accelerations from the equations of motion at the current state and mesh force.
     pub(super) fn modal_acceleration(&self) -> [f64; NDOF] {
         let st = &self.state;
-        let zeta = self.system.damping_ratio;
-        let tb = st.inputs.brake_torque;
-        let mut acc = [0.0; NDOF];
-        for (a, (x, &mode)) in acc.iter_mut().zip(&self.modes).enumerate() {
-            let w = self.system.omega[mode];
-            *x = self.b_brake[a] * tb + st.mesh_modal[a] - 2.0 * zeta * w * st.eta_dot[a] - w * w * st.eta[a];
-        }
-        acc
+        self.modal.acceleration(st.inputs.brake_torque, &st.mesh_modal, &st.eta, &st.eta_dot)
     }
 
     /// Whether some pair pushes on its drive flank now (docs/model.md §9's contact fraction): on
@@ -37,26 +25,26 @@ impl Simulation {
 
     /// Gear ("Out" shaft) angle, rad.
     pub fn gear_angle(&self) -> f64 {
-        self.state.motor_angle * self.ratio + self.dof(GEAR_ROT, &self.state.eta)
+        self.state.motor_angle * self.ratio + self.modal.dof(GEAR_ROT, &self.state.eta)
     }
 
     /// vibration.acceleration_y: both gears' y accelerations summed (the sensor point), m/s².
     pub fn sensor_acceleration(&self) -> f64 {
         let acc = self.modal_acceleration();
-        self.dof(PINION_Y, &acc) + self.dof(GEAR_Y, &acc)
+        self.modal.dof(PINION_Y, &acc) + self.modal.dof(GEAR_Y, &acc)
     }
 
     /// The sensor point's velocity, the same sum of the y velocities, m/s.
     pub fn sensor_velocity(&self) -> f64 {
-        self.dof(PINION_Y, &self.state.eta_dot) + self.dof(GEAR_Y, &self.state.eta_dot)
+        self.modal.dof(PINION_Y, &self.state.eta_dot) + self.modal.dof(GEAR_Y, &self.state.eta_dot)
     }
 
     pub fn outputs(&self) -> Outputs {
         let st = &self.state;
         let acc = self.modal_acceleration();
-        let q = |d| self.dof(d, &st.eta);
-        let v = |d| self.dof(d, &st.eta_dot);
-        let a = |d| self.dof(d, &acc);
+        let q = |d| self.modal.dof(d, &st.eta);
+        let v = |d| self.modal.dof(d, &st.eta_dot);
+        let a = |d| self.modal.dof(d, &acc);
         let p = &self.params;
         let pin_acc = [a(PINION_X), a(PINION_Y), a(PINION_Z)];
         let gear_acc = [a(GEAR_X), a(GEAR_Y), a(GEAR_Z)];
@@ -97,18 +85,13 @@ impl Simulation {
             gear_speed: st.inputs.motor_speed * self.ratio + v(GEAR_ROT),
             brake_speed: st.inputs.motor_speed * self.ratio + v(BRAKE_ROT),
             motor_torque: -p.pinion.shaft_stiffness * q(PINION_ROT),
-            damping_power: self
-                .modes
-                .iter()
-                .zip(&st.eta_dot)
-                .map(|(&i, v)| 2.0 * self.system.damping_ratio * self.system.omega[i] * v * v)
-                .sum(),
+            damping_power: self.modal.damping_power(&st.eta_dot),
         }
     }
 
     /// Physical DOF displacements and velocities (for checks against other integrators).
     pub fn physical_state(&self) -> (Vec13, Vec13) {
         let st = &self.state;
-        (Vec13::from_fn(|d, _| self.dof(d, &st.eta)), Vec13::from_fn(|d, _| self.dof(d, &st.eta_dot)))
+        (Vec13::from_fn(|d, _| self.modal.dof(d, &st.eta)), Vec13::from_fn(|d, _| self.modal.dof(d, &st.eta_dot)))
     }
 }

@@ -2,33 +2,6 @@
 //! contact and pair-change events (docs/model.md §7).
 
 use super::*;
-use crate::maths;
-
-pub(super) struct StepCache {
-    pub(super) h: f64,
-    pub(super) coeff: [StepCoefficients; NDOF],
-    /// Per mode, the end-of-step response to the force s (s - 1), s = tau / h: the correction
-    /// from the force linear over the step to the parabola through the last step's start force
-    /// too (third order). Filled only with `has_quad`; the pieces after an event stay linear.
-    pub(super) quad: [[f64; 2]; NDOF],
-    pub(super) has_quad: bool,
-    /// Compliance of the nominal normal to the end force, sum of b1 b_nom^2, and its part from
-    /// the quadratic correction, sum of quad b_nom^2.
-    pub(super) a00: f64,
-    pub(super) a00_quad: f64,
-}
-
-impl StepCache {
-    pub(super) fn empty() -> Self {
-        StepCache { h: 0.0, coeff: [StepCoefficients::default(); NDOF], quad: [[0.0; 2]; NDOF], has_quad: false, a00: 0.0, a00_quad: 0.0 }
-    }
-}
-
-/// The end-of-step response to the step's end force: what the implicit solve sees.
-pub(super) struct EndWeights {
-    pub(super) end: [[f64; 2]; NDOF],
-    pub(super) a00: f64,
-}
 
 /// A history step shorter than this fraction of the step is not used: a parabola through close
 /// points amplifies what the force does beyond second order.
@@ -60,8 +33,9 @@ pub(super) const MAX_SPLITS: u32 = 4;
 impl Simulation {
     /// Static equilibrium for the current inputs at the current mesh position (docs/model.md §6).
     pub(super) fn static_equilibrium(&mut self) {
-        let na = self.modes.len();
-        let w2: Vec<f64> = self.modes.iter().map(|&i| maths::powi(self.system.omega[i], 2)).collect();
+        let m = &self.modal;
+        let na = m.na;
+        let w2 = m.omega_squared();
         let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
         *self.pos = pos;
         let c = self.participations(&pos);
@@ -69,7 +43,7 @@ impl Simulation {
         let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
         for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
             for a in 0..na {
-                cp.y_free[d] += c[d][a] * self.b_brake[a] * tb / w2[a];
+                cp.y_free[d] += c[d][a] * m.b_brake[a] * tb / w2[a];
             }
             for e in (0..MAX_DIRS).filter(|&e| pos.present[e]) {
                 cp.a[d][e] = (0..na).map(|a| c[d][a] * c[e][a] / w2[a]).sum();
@@ -80,7 +54,7 @@ impl Simulation {
         for a in 0..na {
             let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
             st.mesh_modal[a] = fm;
-            st.eta[a] = (self.b_brake[a] * tb + fm) / w2[a];
+            st.eta[a] = (m.b_brake[a] * tb + fm) / w2[a];
             st.eta_dot[a] = 0.0;
         }
         st.mesh_modal_prev = st.mesh_modal;
@@ -90,28 +64,10 @@ impl Simulation {
         st.fault_error = pos.fault_error;
     }
 
-    /// Coefficients for a step of length h; with `quadratic`, also the third-order correction.
-    pub(super) fn fill_coefficients(&self, h: f64, quadratic: bool, out: &mut StepCache) {
-        let zeta = self.system.damping_ratio;
-        out.h = h;
-        for (c, &i) in out.coeff.iter_mut().zip(&self.modes) {
-            *c = StepCoefficients::new(self.system.omega[i], zeta, h);
-        }
-        out.a00 = out.coeff.iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
-        out.has_quad = quadratic;
-        out.a00_quad = 0.0;
-        if quadratic {
-            for ((r, c), &i) in out.quad.iter_mut().zip(&out.coeff).zip(&self.modes) {
-                *r = c.quadratic(self.system.omega[i], zeta, h);
-            }
-            out.a00_quad = out.quad.iter().zip(&self.b_nom).map(|(r, b)| r[0] * b * b).sum();
-        }
-    }
-
     pub(super) fn coefficients(&mut self, h: f64) {
         if self.cache.as_ref().is_none_or(|c| c.h != h) {
             let mut cache = self.cache.take().unwrap_or_else(|| Box::new(StepCache::empty()));
-            self.fill_coefficients(h, self.params.solver_order == 3, &mut cache);
+            self.modal.fill_coefficients(h, self.params.solver_order == 3, &mut cache);
             self.cache = Some(cache);
         }
     }
@@ -151,8 +107,8 @@ impl Simulation {
         }
         let d_omega = inputs.motor_speed - self.state.inputs.motor_speed;
         if d_omega != 0.0 {
-            for a in 0..self.modes.len() {
-                self.state.eta_dot[a] -= d_omega * self.b_speed[a];
+            for a in 0..self.modal.na {
+                self.state.eta_dot[a] -= d_omega * self.modal.b_speed[a];
             }
         }
         self.state.inputs = inputs;
@@ -194,7 +150,7 @@ impl Simulation {
                 let first_h = theta * h;
                 let quadratic = self.params.solver_order == 3 && usable_history(self.state.history_step / first_h);
                 let mut piece = self.piece.take().expect("piece coefficients");
-                self.fill_coefficients(first_h, quadratic, &mut piece);
+                self.modal.fill_coefficients(first_h, quadratic, &mut piece);
                 let mut spare = self.spare.take().expect("step buffer");
                 self.substep(&self.state, first_h, &piece, &mut spare);
                 std::mem::swap(&mut self.state, &mut spare.state);
@@ -212,7 +168,7 @@ impl Simulation {
                     self.refresh_mesh_force();
                 }
                 let rest_h = (1.0 - theta) * h;
-                self.fill_coefficients(rest_h, false, &mut piece);
+                self.modal.fill_coefficients(rest_h, false, &mut piece);
                 self.substep(&self.state, rest_h, &piece, &mut next);
                 self.piece = Some(piece);
                 self.finish_piece(next, rest_h, depth + 1);
@@ -226,7 +182,7 @@ impl Simulation {
 
     /// Re-evaluate the mesh force at the current displacement (after a zone change).
     pub(super) fn refresh_mesh_force(&mut self) {
-        let na = self.modes.len();
+        let na = self.modal.na;
         let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
         *self.pos = pos;
         let c = self.participations(&pos);
@@ -251,15 +207,19 @@ impl Simulation {
 
     /// The state after a step of length h from `from` (coefficients for h in `cache`).
     pub(super) fn substep(&self, from: &State, h: f64, cache: &StepCache, out: &mut Buf) {
-        let na = self.modes.len();
+        let na = self.modal.na;
         let omega = from.inputs.motor_speed;
         let tb = from.inputs.brake_torque;
         let pb = self.geo.base_pitch;
         let st = &mut *out.state;
-        *st = *from;
+        // Field by field rather than a copy of the whole state: the modal arrays are written
+        // below for the active modes, and beyond them every state holds zeros (`check_state`).
+        st.time = from.time;
+        st.inputs = from.inputs;
+        st.mesh_index = from.mesh_index;
         // Rigid-body kinematics: the mesh advances with the motor angle.
-        st.motor_angle += omega * h;
-        st.mesh_travel += self.geo.pinion.base * omega * h;
+        st.motor_angle = from.motor_angle + omega * h;
+        st.mesh_travel = from.mesh_travel + self.geo.pinion.base * omega * h;
         while st.mesh_travel >= pb {
             st.mesh_travel -= pb;
             st.mesh_index += 1;
@@ -287,12 +247,12 @@ impl Simulation {
         let mut v_f = [0.0; NDOF];
         for a in 0..na {
             let c = &cache.coeff[a];
-            let ext = self.b_brake[a] * tb;
+            let ext = self.modal.b_brake[a] * tb;
             let (m0, mp) = (from.mesh_modal[a], from.mesh_modal_prev[a]);
             let f0 = ext + m0;
             let corr = k_prev * mp - k_start * m0;
-            eta_f[a] = c.a[0][0] * st.eta[a] + c.a[0][1] * st.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext + r[a][0] * corr;
-            v_f[a] = c.a[1][0] * st.eta[a] + c.a[1][1] * st.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext + r[a][1] * corr;
+            eta_f[a] = c.a[0][0] * from.eta[a] + c.a[0][1] * from.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext + r[a][0] * corr;
+            v_f[a] = c.a[1][0] * from.eta[a] + c.a[1][1] * from.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext + r[a][1] * corr;
             w.end[a] = [c.b1[0] + k_end * r[a][0], c.b1[1] + k_end * r[a][1]];
         }
         let w = &w;
@@ -320,9 +280,9 @@ impl Simulation {
             let present = [true, pos.present[FAULT], false, false];
             let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, &eta_f, w, &mut c);
             apply(st, &c, &sol);
-            let q = IN_PLANE.map(|d| self.dof(d, &st.eta));
+            let q = IN_PLANE.map(|d| self.modal.dof(d, &st.eta));
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
-                sol.y[d] = in_plane_approach(&pos.normals[d], &q);
+                sol.y[d] = pos.normals[d].approach(&q);
             }
             let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
             if closed {
@@ -352,7 +312,7 @@ impl Simulation {
         w: &EndWeights,
         c: &mut [[f64; NDOF]; MAX_DIRS],
     ) -> Solution {
-        let na = self.modes.len();
+        let na = self.modal.na;
         self.participations_into(present, normals, c);
         let mut cp = Coupling { k_mean: self.stiffness.mean, present: *present, ..Default::default() };
         for d in (0..MAX_DIRS).filter(|&d| present[d]) {

@@ -1,0 +1,84 @@
+//! A fingerprint of every output bit of the step kernel, in seconds: for a refactor or an
+//! optimisation of the kernel, run it before and after; the two must print the same lines
+//! (docs/contributing.md, "Changing the step kernel"). It does not replace the committed
+//! references (tests/reference/, checked through the FMU by the test command): it is the quick
+//! look between edits.
+//!   cargo run --release -q --example fingerprint
+//!
+//! Each case runs 0.1 s under inputs that change every few communication steps (a speed ramp, a
+//! torque step), reads every output after each, and folds their bits (FNV-1a over `to_bits`).
+use geardyn::model::parameters::ContactModel;
+use geardyn::model::{Inputs, Parameters, Simulation};
+
+fn fold(h: &mut u64, x: f64) {
+    for b in x.to_bits().to_le_bytes() {
+        *h ^= b as u64;
+        *h = h.wrapping_mul(0x100_0000_01b3);
+    }
+}
+
+fn run(p: Parameters) -> (u64, usize) {
+    let mut sim = Simulation::new(p).expect("valid case");
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let (mut sensor, mut n) = (0.0, 0);
+    for k in 0..2500 {
+        // 4e-5 s communication steps, a slow speed ramp and a torque step at 0.05 s.
+        let inputs = Inputs {
+            motor_speed: Inputs::default().motor_speed * (1.0 + 1e-4 * (k / 5) as f64),
+            brake_torque: if k < 1250 { 10.0 } else { 20.0 },
+        };
+        sim.advance_observed(4e-5, inputs, |s| {
+            sensor += s.sensor_acceleration() + s.sensor_velocity() + s.gear_angle();
+            n += s.drive_contact() as usize;
+        })
+        .expect("finite");
+        let o = sim.outputs();
+        let arrays = [o.pinion_bearing_force, o.gear_bearing_force, o.pinion_acceleration, o.gear_acceleration, o.vibration_acceleration];
+        for x in arrays.iter().flatten() {
+            fold(&mut h, *x);
+        }
+        for x in [
+            o.time,
+            o.mesh_contact_angle,
+            o.mesh_force,
+            o.mesh_stiffness,
+            o.mesh_transmission_error,
+            o.fault_displacement_error,
+            o.fault_contact_angle,
+            o.pinion_angle,
+            o.pinion_speed,
+            o.gear_angle,
+            o.gear_speed,
+            o.brake_speed,
+            o.motor_torque,
+            o.damping_power,
+            o.mesh_pairs_in_contact as f64,
+        ] {
+            fold(&mut h, x);
+        }
+    }
+    fold(&mut h, sensor);
+    (h, n)
+}
+
+fn main() {
+    let a = Parameters::set_a();
+    let mut linear = a.clone().with_fault(3e-3);
+    linear.contact_model = ContactModel::Linear;
+    let mut no_corner = a.clone().with_fault(3e-3);
+    no_corner.corner_contact = false;
+    let mut second = a.clone().with_fault(3e-3);
+    second.solver_order = 2;
+    let cases = [
+        ("set A, d = 3 mm (the default case)", a.clone().with_fault(3e-3)),
+        ("set A healthy", a.clone()),
+        ("set A linear law, d = 3 mm", linear),
+        ("set A without corner contact, d = 3 mm", no_corner),
+        ("set A second order, d = 3 mm", second),
+        ("set B, d = 1 mm, seed 7", Parameters::set_b().with_fault(1e-3).with_seed(7)),
+    ];
+    for (name, p) in cases {
+        let (h, n) = run(p);
+        println!("{h:016x} {n:6}  {name}");
+    }
+}
