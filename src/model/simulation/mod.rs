@@ -31,7 +31,7 @@ mod step;
 pub use build_cache::clear_build_cache;
 pub use mesh::PairReport;
 use mesh::{MeshPosition, EMPTY};
-use modal_integrator::{EndWeights, ModalIntegrator, StepCache};
+use modal_integrator::{EndWeights, History, ModalIntegrator, StepCache};
 pub use step::internal_steps;
 
 /// Inputs of docs/model.md §8, held constant over an interval.

@@ -10,31 +10,79 @@ use crate::model::contact_normal::Normal;
 use crate::model::modal_step::StepCoefficients;
 use crate::model::system::{System, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, NDOF, PINION_ROT, PINION_X, PINION_Y};
 
-/// Coefficients of a step of length h for every active mode.
+/// Coefficients of a step of length h for every active mode, one array per coefficient (so that
+/// the per-mode loops run over contiguous numbers): with `StepCoefficients` c of mode a,
+/// `q(h) = c.a[0][0] q + c.a[0][1] v + c.b0[0] f0 + c.b1[0] f1` is `aqq[a] q + aqv[a] v + bq0[a] f0
+/// + bq1[a] f1`, and likewise the velocity with `avq`, `avv`, `bv0`, `bv1`.
 pub(super) struct StepCache {
     pub(super) h: f64,
-    pub(super) coeff: [StepCoefficients; NDOF],
-    /// Per mode, the end-of-step response to the force s (s - 1), s = tau / h: the correction
-    /// from the force linear over the step to the parabola through the last step's start force
-    /// too (third order). Filled only with `has_quad`; the pieces after an event stay linear.
-    pub(super) quad: [[f64; 2]; NDOF],
+    aqq: [f64; NDOF],
+    aqv: [f64; NDOF],
+    avq: [f64; NDOF],
+    avv: [f64; NDOF],
+    bq0: [f64; NDOF],
+    bv0: [f64; NDOF],
+    bq1: [f64; NDOF],
+    bv1: [f64; NDOF],
+    /// Per mode, the end-of-step response (displacement, velocity) to the force s (s - 1),
+    /// s = tau / h: the correction from the force linear over the step to the parabola through
+    /// the last step's start force too (third order). Filled only with `has_quad`, else zero; the
+    /// pieces after an event stay linear.
+    quad_q: [f64; NDOF],
+    quad_v: [f64; NDOF],
     pub(super) has_quad: bool,
     /// Compliance of the nominal normal to the end force, sum of b1 b_nom^2, and its part from
     /// the quadratic correction, sum of quad b_nom^2.
-    pub(super) a00: f64,
-    pub(super) a00_quad: f64,
+    a00: f64,
+    a00_quad: f64,
 }
 
 impl StepCache {
     pub(super) fn empty() -> Self {
-        StepCache { h: 0.0, coeff: [StepCoefficients::default(); NDOF], quad: [[0.0; 2]; NDOF], has_quad: false, a00: 0.0, a00_quad: 0.0 }
+        let z = [0.0; NDOF];
+        StepCache {
+            h: 0.0,
+            aqq: z,
+            aqv: z,
+            avq: z,
+            avv: z,
+            bq0: z,
+            bv0: z,
+            bq1: z,
+            bv1: z,
+            quad_q: z,
+            quad_v: z,
+            has_quad: false,
+            a00: 0.0,
+            a00_quad: 0.0,
+        }
     }
 }
 
-/// The end-of-step response to the step's end force: what the implicit solve sees.
+/// The end-of-step response (displacement, velocity) of each mode to the step's end force: what
+/// the implicit solve sees.
 pub(super) struct EndWeights {
-    pub(super) end: [[f64; 2]; NDOF],
+    pub(super) end_q: [f64; NDOF],
+    pub(super) end_v: [f64; NDOF],
     pub(super) a00: f64,
+}
+
+/// The modal state at the end of a step with the end-of-step mesh departure force left at zero,
+/// and the response to that force.
+pub(super) struct FreeResponse {
+    pub(super) eta: [f64; NDOF],
+    pub(super) eta_dot: [f64; NDOF],
+    pub(super) weights: EndWeights,
+}
+
+/// The parabola's weights on the last step's start force, this step's start force and its end
+/// force (docs/model.md §7): zero for a force linear over the step.
+#[derive(Clone, Copy)]
+pub(super) struct History {
+    pub(super) uses_parabola: bool,
+    pub(super) k_prev: f64,
+    pub(super) k_start: f64,
+    pub(super) k_end: f64,
 }
 
 pub(super) struct ModalIntegrator {
@@ -103,18 +151,62 @@ impl ModalIntegrator {
     pub(super) fn fill_coefficients(&self, h: f64, quadratic: bool, out: &mut StepCache) {
         let (na, zeta) = (self.na, self.zeta);
         out.h = h;
-        for (c, &w) in out.coeff[..na].iter_mut().zip(&self.omega) {
-            *c = StepCoefficients::new(w, zeta, h);
-        }
-        out.a00 = out.coeff[..na].iter().zip(&self.b_nom).map(|(c, b)| c.b1[0] * b * b).sum();
         out.has_quad = quadratic;
+        out.a00 = 0.0;
         out.a00_quad = 0.0;
-        if quadratic {
-            for ((r, c), &w) in out.quad[..na].iter_mut().zip(&out.coeff).zip(&self.omega) {
-                *r = c.quadratic(w, zeta, h);
-            }
-            out.a00_quad = out.quad[..na].iter().zip(&self.b_nom).map(|(r, b)| r[0] * b * b).sum();
+        let mut a00 = [0.0; NDOF];
+        let mut a00_quad = [0.0; NDOF];
+        for a in 0..na {
+            let (w, b) = (self.omega[a], self.b_nom[a]);
+            let c = StepCoefficients::new(w, zeta, h);
+            [[out.aqq[a], out.aqv[a]], [out.avq[a], out.avv[a]]] = c.a;
+            [out.bq0[a], out.bv0[a]] = c.b0;
+            [out.bq1[a], out.bv1[a]] = c.b1;
+            a00[a] = c.b1[0] * b * b;
+            [out.quad_q[a], out.quad_v[a]] = if quadratic { c.quadratic(w, zeta, h) } else { [0.0; 2] };
+            a00_quad[a] = out.quad_q[a] * b * b;
         }
+        // Summed as iterators sum, in mode order.
+        out.a00 = a00[..na].iter().sum();
+        if quadratic {
+            out.a00_quad = a00_quad[..na].iter().sum();
+        }
+    }
+
+    /// The free response of a step from modal displacements `eta`, velocities `eta_dot`, start
+    /// mesh force `m0` and the last step's `m_prev`, under brake torque `tb`: the end of the step
+    /// with its end-of-step departure force at zero, and the response to that force.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn free_response(
+        &self,
+        cache: &StepCache,
+        eta: &[f64; NDOF],
+        eta_dot: &[f64; NDOF],
+        m0: &[f64; NDOF],
+        m_prev: &[f64; NDOF],
+        tb: f64,
+        hist: History,
+    ) -> FreeResponse {
+        let History { uses_parabola, k_prev, k_start, k_end } = hist;
+        let c = cache;
+        // Without the parabola the correction's terms are zeros times zero, as they always were.
+        const ZERO: [f64; NDOF] = [0.0; NDOF];
+        let (quad_q, quad_v) = if uses_parabola { (&c.quad_q, &c.quad_v) } else { (&ZERO, &ZERO) };
+        let mut out = FreeResponse {
+            eta: [0.0; NDOF],
+            eta_dot: [0.0; NDOF],
+            weights: EndWeights { end_q: [0.0; NDOF], end_v: [0.0; NDOF], a00: c.a00 + k_end * c.a00_quad },
+        };
+        for a in 0..self.na {
+            let ext = self.b_brake[a] * tb;
+            let f0 = ext + m0[a];
+            let corr = k_prev * m_prev[a] - k_start * m0[a];
+            out.eta[a] = c.aqq[a] * eta[a] + c.aqv[a] * eta_dot[a] + c.bq0[a] * f0 + c.bq1[a] * ext + quad_q[a] * corr;
+            out.eta_dot[a] = c.avq[a] * eta[a] + c.avv[a] * eta_dot[a] + c.bv0[a] * f0 + c.bv1[a] * ext + quad_v[a] * corr;
+            out.weights.end_q[a] = c.bq1[a] + k_end * quad_q[a];
+            out.weights.end_v[a] = c.bv1[a] + k_end * quad_v[a];
+        }
+        out
     }
 
     /// Modal accelerations from the equations of motion: brake torque `tb`, modal mesh force,

@@ -234,28 +234,22 @@ impl Simulation {
         // parabola through f(-rho h), f(0), f(h) adds c s (s - 1) to the line, where
         // c = (f(-rho h) - f(0) + rho (f(h) - f(0))) / (rho (1 + rho)).
         let rho = from.history_step / h;
-        let quad = Some(&cache.quad).filter(|_| cache.has_quad && usable_history(rho));
+        let uses_parabola = cache.has_quad && usable_history(rho);
         let (k_prev, k_start, k_end) =
-            if quad.is_some() { (1.0 / (rho * (1.0 + rho)), 1.0 / rho, 1.0 / (1.0 + rho)) } else { (0.0, 0.0, 0.0) };
-        let zero = [[0.0; 2]; NDOF];
-        let r = quad.unwrap_or(&zero);
+            if uses_parabola { (1.0 / (rho * (1.0 + rho)), 1.0 / rho, 1.0 / (1.0 + rho)) } else { (0.0, 0.0, 0.0) };
         st.mesh_modal_prev = from.mesh_modal;
         st.history_step = h;
-        let mut w = EndWeights { end: [[0.0; 2]; NDOF], a00: cache.a00 + k_end * cache.a00_quad };
         // Free response: the step with the end-of-step mesh departure force left at zero.
-        let mut eta_f = [0.0; NDOF];
-        let mut v_f = [0.0; NDOF];
-        for a in 0..na {
-            let c = &cache.coeff[a];
-            let ext = self.modal.b_brake[a] * tb;
-            let (m0, mp) = (from.mesh_modal[a], from.mesh_modal_prev[a]);
-            let f0 = ext + m0;
-            let corr = k_prev * mp - k_start * m0;
-            eta_f[a] = c.a[0][0] * from.eta[a] + c.a[0][1] * from.eta_dot[a] + c.b0[0] * f0 + c.b1[0] * ext + r[a][0] * corr;
-            v_f[a] = c.a[1][0] * from.eta[a] + c.a[1][1] * from.eta_dot[a] + c.b0[1] * f0 + c.b1[1] * ext + r[a][1] * corr;
-            w.end[a] = [c.b1[0] + k_end * r[a][0], c.b1[1] + k_end * r[a][1]];
-        }
-        let w = &w;
+        let free = self.modal.free_response(
+            cache,
+            &from.eta,
+            &from.eta_dot,
+            &from.mesh_modal,
+            &from.mesh_modal_prev,
+            tb,
+            History { uses_parabola, k_prev, k_start, k_end },
+        );
+        let (eta_f, v_f, w) = (&free.eta, &free.eta_dot, &free.weights);
         let pos = &mut *out.pos;
         self.mesh_at_into(st.mesh_index, st.mesh_travel, pos);
         let corners = pos.present[APPROACH] || pos.present[RECESS];
@@ -267,8 +261,8 @@ impl Simulation {
         let apply = |st: &mut State, c: &[[f64; NDOF]; MAX_DIRS], sol: &Solution| {
             for a in 0..na {
                 let fm: f64 = (0..MAX_DIRS).filter(|&d| pos.present[d]).map(|d| c[d][a] * sol.p[d]).sum();
-                st.eta[a] = eta_f[a] + w.end[a][0] * fm;
-                st.eta_dot[a] = v_f[a] + w.end[a][1] * fm;
+                st.eta[a] = eta_f[a] + w.end_q[a] * fm;
+                st.eta_dot[a] = v_f[a] + w.end_v[a] * fm;
                 st.mesh_modal[a] = fm;
             }
         };
@@ -278,7 +272,7 @@ impl Simulation {
                 *p = EMPTY;
             }
             let present = [true, pos.present[FAULT], false, false];
-            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, &eta_f, w, &mut c);
+            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, eta_f, w, &mut c);
             apply(st, &c, &sol);
             let q = IN_PLANE.map(|d| self.modal.dof(d, &st.eta));
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
@@ -286,12 +280,12 @@ impl Simulation {
             }
             let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
             if closed {
-                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, w, &mut c);
+                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
                 apply(st, &c, &sol);
             }
             sol
         } else {
-            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, &eta_f, w, &mut c);
+            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
             apply(st, &c, &sol);
             sol
         };
@@ -318,7 +312,7 @@ impl Simulation {
         for d in (0..MAX_DIRS).filter(|&d| present[d]) {
             cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
             for e in (d..MAX_DIRS).filter(|&e| present[e]) {
-                let v = if d == NOMINAL && e == NOMINAL { w.a00 } else { (0..na).map(|a| w.end[a][0] * c[d][a] * c[e][a]).sum() };
+                let v = if d == NOMINAL && e == NOMINAL { w.a00 } else { (0..na).map(|a| w.end_q[a] * c[d][a] * c[e][a]).sum() };
                 cp.a[d][e] = v;
                 cp.a[e][d] = v;
             }
