@@ -120,6 +120,38 @@ fn table_ranges_lie_inside_the_library_checks() {
 }
 
 #[test]
+fn the_library_refuses_what_the_table_refuses_by_name() {
+    // Just outside each bound of the table, the rest at set A: the library refuses the value and
+    // names the parameter (one range for both, parameters::range). Up to 0.5.0 they differed:
+    // poisson_ratio 0.495 was refused by the FMU and built by the library. A parameter the
+    // library forgot to check fails here.
+    let mut checked = 0;
+    for p in variables::parameters() {
+        for outside in [p.min - p.min.abs().max(1.0) * 1e-6, p.max + p.max.abs().max(1.0) * 1e-6] {
+            let mut q = Parameters::set_a();
+            match &p.kind {
+                variables::ParamKind::Real(_, set) => set(&mut q, outside),
+                // One step beyond for integers, where the type holds it.
+                variables::ParamKind::Integer(_, set) if p.name != "seed" => {
+                    let v = if outside < p.min { p.min as i64 - 1 } else { p.max as i64 + 1 };
+                    if v < 0 {
+                        continue;
+                    }
+                    set(&mut q, v as i32)
+                }
+                _ => continue,
+            }
+            match check_ranges(&q) {
+                Err(e) => assert_eq!(e.name, p.name, "{} just outside its range: the library names {} ({e})", p.name, e.name),
+                Ok(()) => panic!("{} = {outside} lies outside the FMU's range [{}, {}] but the library accepts it", p.name, p.min, p.max),
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "{checked} bounds checked");
+}
+
+#[test]
 fn a_bad_combination_is_reported_by_the_model_with_the_variable_name() {
     let mut values = table().start_values();
     values.set(table().index("pinion.teeth"), Value::Integer(12));

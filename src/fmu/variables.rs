@@ -4,8 +4,8 @@
 
 use crate::diagnostics::{Indicators, Sample};
 use crate::model::parameters::{
-    enum_from_value, enum_value, ParameterError, CONTACT_MODELS, CONTACT_MODEL_ITEMS, DEVIATION_LEVELS, DEVIATION_LEVEL_ITEMS,
-    PROFILE_MODELS, PROFILE_MODEL_ITEMS,
+    enum_from_value, enum_value, range, ParameterError, Range, CONTACT_MODELS, CONTACT_MODEL_ITEMS, DEVIATION_LEVELS,
+    DEVIATION_LEVEL_ITEMS, PROFILE_MODELS, PROFILE_MODEL_ITEMS,
 };
 use crate::model::simulation::Outputs;
 use crate::model::{Inputs, Parameters, Simulation};
@@ -64,31 +64,36 @@ pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
 /// The sensor's sample rate (docs/model.md §9): the paper's 25 kHz.
 pub const SENSOR_RATE: (&str, u32, f64) = ("sensor.sample_rate", 92, 25_000.0);
 
+/// A parameter's range, from the physics' one table of them (`parameters::range`).
+fn physics_range(name: &str) -> Range {
+    range(name).unwrap_or_else(|| panic!("{name} has a range in parameters::range"))
+}
+
 macro_rules! real {
-    ($name:expr, $vr:expr, $unit:expr, $disp:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr) => {
+    ($name:expr, $vr:expr, $unit:expr, $disp:expr, $desc:expr, |$p:ident| $field:expr) => {
         Param {
             name: $name,
             vr: $vr,
             kind: ParamKind::Real(|$p: &Parameters| $field, |$p: &mut Parameters, v: f64| $field = v),
             unit: $unit,
             display: $disp,
-            min: $min,
-            max: $max,
+            min: physics_range($name).min,
+            max: physics_range($name).max,
             description: $desc,
         }
     };
 }
 
 macro_rules! int {
-    ($name:expr, $vr:expr, [$min:expr, $max:expr], $desc:expr, |$p:ident| $field:expr, $ty:ty) => {
+    ($name:expr, $vr:expr, $desc:expr, |$p:ident| $field:expr, $ty:ty) => {
         Param {
             name: $name,
             vr: $vr,
             kind: ParamKind::Integer(|$p: &Parameters| $field as i32, |$p: &mut Parameters, v: i32| $field = v as $ty),
             unit: None,
             display: None,
-            min: $min,
-            max: $max,
+            min: physics_range($name).min,
+            max: physics_range($name).max,
             description: $desc,
         }
     };
@@ -124,49 +129,43 @@ const UM: Option<&str> = Some("um");
 /// Every parameter of docs/model.md §8, in interface order.
 pub fn parameters() -> Vec<Param> {
     vec![
-        int!("pinion.teeth", 10, [5.0, 1000.0], "number of pinion teeth (driving gear)", |p| p.pinion.teeth, u32),
-        int!("gear.teeth", 11, [5.0, 1000.0], "number of gear teeth (driven gear)", |p| p.gear.teeth, u32),
-        real!("module", 12, M, MM, [1e-4, 0.1], "normal module", |p| p.module),
-        real!("face_width", 13, M, MM, [1e-4, 1.0], "face width b", |p| p.face_width),
-        real!("pressure_angle", 14, Some("rad"), Some("deg"), [10f64.to_radians(), 35f64.to_radians()], "pressure angle alpha", |p| p
-            .pressure_angle),
-        real!("addendum_coefficient", 15, None, None, [0.5, 1.5], "addendum h_a* (in modules)", |p| p.addendum_coefficient),
-        real!("dedendum_coefficient", 16, None, None, [0.8, 2.0], "dedendum h_f* (in modules)", |p| p.dedendum_coefficient),
-        real!("fillet_radius_coefficient", 17, None, None, [0.0, 0.5], "basic rack fillet radius rho_f* (in modules)", |p| p
-            .fillet_radius_coefficient),
-        real!("youngs_modulus", 18, Some("Pa"), Some("GPa"), [1e9, 1e12], "Young's modulus E of both gears", |p| p.youngs_modulus),
-        real!("poisson_ratio", 19, None, None, [0.0, 0.49], "Poisson's ratio nu", |p| p.poisson_ratio),
-        real!("pinion.bore_radius", 20, M, MM, [1e-4, 10.0], "pinion bore radius (fillet foundation)", |p| p.pinion.bore_radius),
-        real!("gear.bore_radius", 21, M, MM, [1e-4, 10.0], "gear bore radius (fillet foundation)", |p| p.gear.bore_radius),
-        real!("pinion.mass", 30, Some("kg"), None, [1e-6, 1e5], "pinion mass", |p| p.pinion.mass),
-        real!("gear.mass", 31, Some("kg"), None, [1e-6, 1e5], "gear mass", |p| p.gear.mass),
-        real!("pinion.polar_inertia", 32, Some("kg.m2"), None, [1e-12, 1e4], "pinion polar moment of inertia", |p| p.pinion.polar_inertia),
-        real!("gear.polar_inertia", 33, Some("kg.m2"), None, [1e-12, 1e4], "gear polar moment of inertia", |p| p.gear.polar_inertia),
-        real!("pinion.transverse_inertia", 34, Some("kg.m2"), None, [1e-12, 1e4], "pinion transverse moment of inertia (tilt)", |p| p
+        int!("pinion.teeth", 10, "number of pinion teeth (driving gear)", |p| p.pinion.teeth, u32),
+        int!("gear.teeth", 11, "number of gear teeth (driven gear)", |p| p.gear.teeth, u32),
+        real!("module", 12, M, MM, "normal module", |p| p.module),
+        real!("face_width", 13, M, MM, "face width b", |p| p.face_width),
+        real!("pressure_angle", 14, Some("rad"), Some("deg"), "pressure angle alpha", |p| p.pressure_angle),
+        real!("addendum_coefficient", 15, None, None, "addendum h_a* (in modules)", |p| p.addendum_coefficient),
+        real!("dedendum_coefficient", 16, None, None, "dedendum h_f* (in modules)", |p| p.dedendum_coefficient),
+        real!("fillet_radius_coefficient", 17, None, None, "basic rack fillet radius rho_f* (in modules)", |p| p.fillet_radius_coefficient),
+        real!("youngs_modulus", 18, Some("Pa"), Some("GPa"), "Young's modulus E of both gears", |p| p.youngs_modulus),
+        real!("poisson_ratio", 19, None, None, "Poisson's ratio nu", |p| p.poisson_ratio),
+        real!("pinion.bore_radius", 20, M, MM, "pinion bore radius (fillet foundation)", |p| p.pinion.bore_radius),
+        real!("gear.bore_radius", 21, M, MM, "gear bore radius (fillet foundation)", |p| p.gear.bore_radius),
+        real!("pinion.mass", 30, Some("kg"), None, "pinion mass", |p| p.pinion.mass),
+        real!("gear.mass", 31, Some("kg"), None, "gear mass", |p| p.gear.mass),
+        real!("pinion.polar_inertia", 32, Some("kg.m2"), None, "pinion polar moment of inertia", |p| p.pinion.polar_inertia),
+        real!("gear.polar_inertia", 33, Some("kg.m2"), None, "gear polar moment of inertia", |p| p.gear.polar_inertia),
+        real!("pinion.transverse_inertia", 34, Some("kg.m2"), None, "pinion transverse moment of inertia (tilt)", |p| p
             .pinion
             .transverse_inertia),
-        real!("gear.transverse_inertia", 35, Some("kg.m2"), None, [1e-12, 1e4], "gear transverse moment of inertia (tilt)", |p| p
+        real!("gear.transverse_inertia", 35, Some("kg.m2"), None, "gear transverse moment of inertia (tilt)", |p| p
             .gear
             .transverse_inertia),
-        real!("brake.inertia", 36, Some("kg.m2"), None, [1e-12, 1e4], "brake polar moment of inertia", |p| p.brake_inertia),
-        real!("pinion.bearing_stiffness", 37, Some("N/m"), None, [1.0, 1e12], "pinion bearing stiffness, each of x, y, z", |p| p
+        real!("brake.inertia", 36, Some("kg.m2"), None, "brake polar moment of inertia", |p| p.brake_inertia),
+        real!("pinion.bearing_stiffness", 37, Some("N/m"), None, "pinion bearing stiffness, each of x, y, z", |p| p
             .pinion
             .bearing_stiffness),
-        real!("gear.bearing_stiffness", 38, Some("N/m"), None, [1.0, 1e12], "gear bearing stiffness, each of x, y, z", |p| p
-            .gear
-            .bearing_stiffness),
-        real!("pinion.tilt_stiffness", 39, Some("N.m/rad"), None, [1.0, 1e12], "pinion tilt stiffness, both axes", |p| p
-            .pinion
-            .tilt_stiffness),
-        real!("gear.tilt_stiffness", 40, Some("N.m/rad"), None, [1.0, 1e12], "gear tilt stiffness, both axes", |p| p.gear.tilt_stiffness),
-        real!("pinion.shaft_stiffness", 41, Some("N.m/rad"), None, [1e-3, 1e12], "input shaft torsional stiffness, motor to pinion", |p| p
+        real!("gear.bearing_stiffness", 38, Some("N/m"), None, "gear bearing stiffness, each of x, y, z", |p| p.gear.bearing_stiffness),
+        real!("pinion.tilt_stiffness", 39, Some("N.m/rad"), None, "pinion tilt stiffness, both axes", |p| p.pinion.tilt_stiffness),
+        real!("gear.tilt_stiffness", 40, Some("N.m/rad"), None, "gear tilt stiffness, both axes", |p| p.gear.tilt_stiffness),
+        real!("pinion.shaft_stiffness", 41, Some("N.m/rad"), None, "input shaft torsional stiffness, motor to pinion", |p| p
             .pinion
             .shaft_stiffness),
-        real!("gear.shaft_stiffness", 42, Some("N.m/rad"), None, [1e-3, 1e12], "output shaft torsional stiffness, gear to brake", |p| p
+        real!("gear.shaft_stiffness", 42, Some("N.m/rad"), None, "output shaft torsional stiffness, gear to brake", |p| p
             .gear
             .shaft_stiffness),
-        real!("damping_ratio", 43, None, None, [1e-4, 0.99], "modal damping ratio of every mode", |p| p.damping_ratio),
-        real!("mesh.half_backlash", 60, M, UM, [0.0, 1e-3], "half the clearance between the flanks, b", |p| p.half_backlash),
+        real!("damping_ratio", 43, None, None, "modal damping ratio of every mode", |p| p.damping_ratio),
+        real!("mesh.half_backlash", 60, M, UM, "half the clearance between the flanks, b", |p| p.half_backlash),
         enumeration!(
             "mesh.contact_model",
             61,
@@ -189,7 +188,6 @@ pub fn parameters() -> Vec<Param> {
         int!(
             "pinion.grade",
             62,
-            [1.0, 12.0],
             "precision grade of the pinion: ISO 1328-1:2013 class as manufactured, DIN 3962 grade in the paper model",
             |p| p.pinion.grade,
             u32
@@ -197,7 +195,6 @@ pub fn parameters() -> Vec<Param> {
         int!(
             "gear.grade",
             63,
-            [1.0, 12.0],
             "precision grade of the gear: ISO 1328-1:2013 class as manufactured, DIN 3962 grade in the paper model",
             |p| p.gear.grade,
             u32
@@ -250,15 +247,12 @@ pub fn parameters() -> Vec<Param> {
             max: 0.0,
             description: "measured-gear file of the gear (docs/measured-gears.md; relative: in the FMU's resources); empty: drawn",
         },
-        real!("pinion.profile_cycles", 64, None, None, [0.0, 50.0], "nominal sine cycles of the pinion profile form deviation", |p| p
+        real!("pinion.profile_cycles", 64, None, None, "nominal sine cycles of the pinion profile form deviation", |p| p
             .pinion
             .profile_cycles),
-        real!("gear.profile_cycles", 65, None, None, [0.0, 50.0], "nominal sine cycles of the gear profile form deviation", |p| p
-            .gear
-            .profile_cycles),
-        real!("profile_scatter", 66, None, None, [0.0, 0.5], "coefficient of variation of the per-tooth f_Ha, f_f, n", |p| p
-            .profile_scatter),
-        int!("roughness_points", 67, [2.0, 10000.0], "points of the per-tooth roughness along the flank", |p| p.roughness_points, u32),
+        real!("gear.profile_cycles", 65, None, None, "nominal sine cycles of the gear profile form deviation", |p| p.gear.profile_cycles),
+        real!("profile_scatter", 66, None, None, "coefficient of variation of the per-tooth f_Ha, f_f, n", |p| p.profile_scatter),
+        int!("roughness_points", 67, "points of the per-tooth roughness along the flank", |p| p.roughness_points, u32),
         Param {
             name: "profile_errors",
             vr: 68,
@@ -279,26 +273,17 @@ pub fn parameters() -> Vec<Param> {
             max: 1.0,
             description: "roughness points joined by a natural cubic spline (false: straight lines, with slope jumps)",
         },
-        real!("fault.diameter", 80, M, MM, [0.0, 0.1], "diameter d of the cylindrical cut in the driven gear (0: healthy)", |p| p
-            .fault_diameter),
-        int!(
-            "fault.tooth",
-            81,
-            [0.0, 999.0],
-            "faulty gear tooth (teeth numbered in the order they enter the mesh)",
-            |p| p.fault_tooth,
-            u32
-        ),
+        real!("fault.diameter", 80, M, MM, "diameter d of the cylindrical cut in the driven gear (0: healthy)", |p| p.fault_diameter),
+        int!("fault.tooth", 81, "faulty gear tooth (teeth numbered in the order they enter the mesh)", |p| p.fault_tooth, u32),
         real!(
             "fault.center_offset",
             82,
             M,
             MM,
-            [-0.1, 0.1],
             "cut centre moved along the flank from the pitch point (arc length, + toward the tip)",
             |p| p.fault_center_offset
         ),
-        real!("fault.depth_ratio", 83, None, None, [0.01, 0.99], "depth of the cut as a fraction of d (0.5: centre on the flank)", |p| p
+        real!("fault.depth_ratio", 83, None, None, "depth of the cut as a fraction of d (0.5: centre on the flank)", |p| p
             .fault_depth_ratio),
         Param {
             name: "seed",
@@ -310,11 +295,10 @@ pub fn parameters() -> Vec<Param> {
             max: i32::MAX as f64,
             description: "seed of the gear pair's profile deviations (ChaCha8)",
         },
-        real!("solver.step", 85, Some("s"), Some("us"), [1e-9, 1e-3], "internal fixed step of the integrator", |p| p.solver_step),
+        real!("solver.step", 85, Some("s"), Some("us"), "internal fixed step of the integrator", |p| p.solver_step),
         int!(
             "solver.order",
             86,
-            [2.0, 3.0],
             "order of the step between events: 3, or 2 (force linear over each step, the method of 0.1.0)",
             |p| p.solver_order,
             u32

@@ -315,42 +315,98 @@ impl ParameterError {
     }
 }
 
-/// Closed interval check; `lo_open`/`hi_open` make that end exclusive.
-fn check(name: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> Result<(), ParameterError> {
-    let lo_ok = if lo_open { v > lo } else { v >= lo };
-    let hi_ok = if hi_open { v < hi } else { v <= hi };
-    if v.is_finite() && lo_ok && hi_ok {
-        Ok(())
-    } else {
-        let range = format!("{}{}, {}{}", if lo_open { "(" } else { "[" }, lo, hi, if hi_open { ")" } else { "]" });
-        Err(ParameterError::new(name, v, range, ""))
+/// The allowed range of a scalar parameter, both ends included.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+}
+
+/// The allowed range of each scalar parameter, by its interface name (docs/model.md §8): the one
+/// place a range is written. `check_ranges` refuses a value outside it when a simulation is
+/// built, and the FMU's variable table declares it (modelDescription.xml's min and max) and
+/// refuses it when it is set. Where the physics needs a strict bound (a mass, a module, a damping
+/// ratio above 0, a Poisson ratio below 1/2), the range stops at a small admissible value short of
+/// it. Ranges that depend on other parameters are checked beside them in `check_ranges`.
+pub fn range(name: &str) -> Option<Range> {
+    let r = |min: f64, max: f64| Some(Range { min, max });
+    // The per-gear parameters: the same range for "pinion.<name>" and "gear.<name>".
+    let gear = name.strip_prefix("pinion.").or_else(|| name.strip_prefix("gear."));
+    if let Some(g) = gear {
+        return match g {
+            "teeth" => r(5.0, 1000.0),
+            "bore_radius" => r(1e-4, 10.0),
+            "mass" => r(1e-6, 1e5),
+            "polar_inertia" | "transverse_inertia" => r(1e-12, 1e4),
+            "bearing_stiffness" | "tilt_stiffness" => r(1.0, 1e12),
+            "shaft_stiffness" => r(1e-3, 1e12),
+            "grade" => r(1.0, 12.0),
+            "profile_cycles" => r(0.0, 50.0),
+            _ => None,
+        };
+    }
+    match name {
+        "module" => r(1e-4, 0.1),
+        "face_width" => r(1e-4, 1.0),
+        "pressure_angle" => r(10f64.to_radians(), 35f64.to_radians()),
+        "addendum_coefficient" => r(0.5, 1.5),
+        "dedendum_coefficient" => r(0.8, 2.0),
+        "fillet_radius_coefficient" => r(0.0, 0.5),
+        "youngs_modulus" => r(1e9, 1e12),
+        "poisson_ratio" => r(0.0, 0.49),
+        "brake.inertia" => r(1e-12, 1e4),
+        "damping_ratio" => r(1e-4, 0.99),
+        "mesh.half_backlash" => r(0.0, 1e-3),
+        // Uniform within nominal x (1 +/- sqrt(3) cv) stays positive only for cv < 1/sqrt(3).
+        "profile_scatter" => r(0.0, 0.5),
+        "roughness_points" => r(2.0, 10000.0),
+        "fault.diameter" => r(0.0, 0.1),
+        // At most gear.teeth - 1 too (check_ranges).
+        "fault.tooth" => r(0.0, 999.0),
+        "fault.center_offset" => r(-0.1, 0.1),
+        // 0 would leave the cut outside the flank, 1 would sink the circle until it only touches it.
+        "fault.depth_ratio" => r(0.01, 0.99),
+        "solver.step" => r(1e-9, 1e-3),
+        "solver.order" => r(2.0, 3.0),
+        _ => None,
     }
 }
 
-/// Allowed ranges of the scalar parameters. Geometry-dependent limits (interference, contact ratio,
-/// bore, fault size) are checked where the geometry is known: `Geometry::new` and `ToothFault::new`.
+/// `v` inside the range of the parameter `name` (`range`).
+fn check(name: &str, v: f64) -> Result<(), ParameterError> {
+    let Range { min, max } = range(name).unwrap_or_else(|| panic!("{name} has a range in parameters::range"));
+    if v.is_finite() && v >= min && v <= max {
+        Ok(())
+    } else {
+        Err(ParameterError::new(name, v, format!("[{min}, {max}]"), ""))
+    }
+}
+
+/// Allowed ranges of the scalar parameters (`range`), and the limits between them. Geometry-dependent
+/// limits (interference, contact ratio, bore, fault size) are checked where the geometry is known:
+/// `Geometry::new` and `ToothFault::new`.
 pub fn check_ranges(p: &Parameters) -> Result<(), ParameterError> {
     for (prefix, g) in [("pinion", &p.pinion), ("gear", &p.gear)] {
         let n = |s: &str| format!("{prefix}.{s}");
-        check(&n("teeth"), g.teeth as f64, 5.0, 1000.0, false, false)?;
-        check(&n("bore_radius"), g.bore_radius, 0.0, 10.0, true, false)?;
-        check(&n("mass"), g.mass, 0.0, 1e5, true, false)?;
-        check(&n("polar_inertia"), g.polar_inertia, 0.0, 1e4, true, false)?;
-        check(&n("transverse_inertia"), g.transverse_inertia, 0.0, 1e4, true, false)?;
-        check(&n("bearing_stiffness"), g.bearing_stiffness, 0.0, 1e12, true, false)?;
-        check(&n("tilt_stiffness"), g.tilt_stiffness, 0.0, 1e12, true, false)?;
-        check(&n("shaft_stiffness"), g.shaft_stiffness, 0.0, 1e12, true, false)?;
-        check(&n("grade"), g.grade as f64, 1.0, 12.0, false, false)?;
+        check(&n("teeth"), g.teeth as f64)?;
+        check(&n("bore_radius"), g.bore_radius)?;
+        check(&n("mass"), g.mass)?;
+        check(&n("polar_inertia"), g.polar_inertia)?;
+        check(&n("transverse_inertia"), g.transverse_inertia)?;
+        check(&n("bearing_stiffness"), g.bearing_stiffness)?;
+        check(&n("tilt_stiffness"), g.tilt_stiffness)?;
+        check(&n("shaft_stiffness"), g.shaft_stiffness)?;
+        check(&n("grade"), g.grade as f64)?;
         if g.measured_file.contains('\0') {
             return Err(ParameterError::text(&n("measured_file"), &g.measured_file, "a file name", "it holds a NUL character"));
         }
-        check(&n("profile_cycles"), g.profile_cycles, 0.0, 50.0, false, false)?;
+        check(&n("profile_cycles"), g.profile_cycles)?;
     }
-    check("module", p.module, 0.0, 0.1, true, false)?;
-    check("face_width", p.face_width, 0.0, 1.0, true, false)?;
-    check("pressure_angle", p.pressure_angle, 10f64.to_radians(), 35f64.to_radians(), false, false)?;
-    check("addendum_coefficient", p.addendum_coefficient, 0.5, 1.5, false, false)?;
-    check("dedendum_coefficient", p.dedendum_coefficient, 0.8, 2.0, false, false)?;
+    check("module", p.module)?;
+    check("face_width", p.face_width)?;
+    check("pressure_angle", p.pressure_angle)?;
+    check("addendum_coefficient", p.addendum_coefficient)?;
+    check("dedendum_coefficient", p.dedendum_coefficient)?;
     if p.dedendum_coefficient <= p.addendum_coefficient {
         return Err(ParameterError::new(
             "dedendum_coefficient",
@@ -359,20 +415,27 @@ pub fn check_ranges(p: &Parameters) -> Result<(), ParameterError> {
             "the mating tip needs a root clearance",
         ));
     }
-    check("fillet_radius_coefficient", p.fillet_radius_coefficient, 0.0, 0.5, false, false)?;
-    check("youngs_modulus", p.youngs_modulus, 1e9, 1e12, false, false)?;
-    check("poisson_ratio", p.poisson_ratio, 0.0, 0.5, false, true)?;
-    check("brake.inertia", p.brake_inertia, 0.0, 1e4, true, false)?;
-    check("damping_ratio", p.damping_ratio, 0.0, 1.0, true, true)?;
-    check("mesh.half_backlash", p.half_backlash, 0.0, 1e-3, false, false)?;
-    // Uniform within nominal x (1 +/- sqrt(3) cv) stays positive only for cv < 1/sqrt(3).
-    check("profile_scatter", p.profile_scatter, 0.0, 0.5, false, false)?;
-    check("roughness_points", p.roughness_points as f64, 2.0, 10000.0, false, false)?;
-    // 1 would sink the circle until it only touches the flank: no cut.
-    check("fault.depth_ratio", p.fault_depth_ratio, 0.0, 1.0, true, true)?;
-    check("fault.diameter", p.fault_diameter, 0.0, 0.1, false, false)?;
-    check("fault.tooth", p.fault_tooth as f64, 0.0, p.gear.teeth as f64 - 1.0, false, false)?;
-    check("solver.step", p.solver_step, 0.0, 1e-3, true, false)?;
-    check("solver.order", p.solver_order as f64, 2.0, 3.0, false, false)?;
+    check("fillet_radius_coefficient", p.fillet_radius_coefficient)?;
+    check("youngs_modulus", p.youngs_modulus)?;
+    check("poisson_ratio", p.poisson_ratio)?;
+    check("brake.inertia", p.brake_inertia)?;
+    check("damping_ratio", p.damping_ratio)?;
+    check("mesh.half_backlash", p.half_backlash)?;
+    check("profile_scatter", p.profile_scatter)?;
+    check("roughness_points", p.roughness_points as f64)?;
+    check("fault.depth_ratio", p.fault_depth_ratio)?;
+    check("fault.diameter", p.fault_diameter)?;
+    check("fault.center_offset", p.fault_center_offset)?;
+    check("fault.tooth", p.fault_tooth as f64)?;
+    if p.fault_tooth >= p.gear.teeth {
+        return Err(ParameterError::new(
+            "fault.tooth",
+            p.fault_tooth as f64,
+            format!("[0, {}] (gear.teeth - 1)", p.gear.teeth as i64 - 1),
+            "",
+        ));
+    }
+    check("solver.step", p.solver_step)?;
+    check("solver.order", p.solver_order as f64)?;
     Ok(())
 }
