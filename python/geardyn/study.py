@@ -73,13 +73,20 @@ def enumeration(fmu, name):
 
 def contact_laws(fmu=FMU):
     """The study's contact laws, {name: start values}, built from the FMU's ContactModel
-    enumeration: each law of the table, and the unilateral law once more without corner contact."""
+    enumeration: each law of the table, and the FMU's default law (its start value, with corner
+    contact, docs/model.md §5.1) once more without corner contact, as "<name>-no-corner". No law
+    is named here: a new law of the table joins the study as it is."""
+    from fmpy import read_model_description
+
+    starts = {v.name: v.start for v in read_model_description(str(fmu)).modelVariables}
+    default = int(starts["mesh.contact_model"])
+    corner = starts["mesh.corner_contact"] in (True, "true", "1", 1)
     laws = {}
     for item in enumeration(fmu, "ContactModel"):
         value = int(item.value)
-        if item.name == "unilateral":
-            laws["unilateral"] = {"mesh.contact_model": value, "mesh.corner_contact": True}
-            laws["unilateral-no-corner"] = {"mesh.contact_model": value, "mesh.corner_contact": False}
+        if value == default and corner:
+            laws[item.name] = {"mesh.contact_model": value, "mesh.corner_contact": True}
+            laws[f"{item.name}-no-corner"] = {"mesh.contact_model": value, "mesh.corner_contact": False}
         else:
             laws[item.name] = {"mesh.contact_model": value, "mesh.corner_contact": False}
     return laws

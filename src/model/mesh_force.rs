@@ -167,14 +167,40 @@ impl ContactLaw {
 
     /// The compression whose sign change moves a pair between two pieces, for event location:
     /// the drive compression between Open and Drive, the back one between Open and Back.
+    /// None where the law has no such event: the linear law never changes a pair's piece
+    /// inside the path.
     pub fn switching_compression(&self, p: &Pair, y: &[f64; MAX_DIRS], from: Piece, to: Piece) -> Option<f64> {
-        if self.model != ContactModel::Unilateral || from == to {
-            return None;
+        match self.model {
+            ContactModel::Unilateral => {
+                if from == to {
+                    return None;
+                }
+                if (from == Piece::Drive) != (to == Piece::Drive) {
+                    return p.reachable().then(|| p.drive_compression(y));
+                }
+                p.back_compression(y, self.clearance)
+            }
+            ContactModel::Linear => None,
         }
-        if (from == Piece::Drive) != (to == Piece::Drive) {
-            return p.reachable().then(|| p.drive_compression(y));
+    }
+
+    /// The constant part of a pair's back-flank compression (profile errors + 2b), where the law
+    /// has a back flank and the pair can touch with it.
+    pub fn back_offset(&self, p: &Pair) -> Option<f64> {
+        match self.model {
+            ContactModel::Unilateral => (p.kind == PairKind::Path).then_some(p.profile_error + self.clearance),
+            ContactModel::Linear => None,
         }
-        p.back_compression(y, self.clearance)
+    }
+
+    /// Whether a tip corner outside the path of contact can touch under the law (docs/model.md
+    /// §5.1): only where flanks can separate, so that a pair may lose contact and meet again
+    /// early or late. The linear law has no contact loss to limit.
+    pub fn has_corner_contact(model: ContactModel) -> bool {
+        match model {
+            ContactModel::Unilateral => true,
+            ContactModel::Linear => false,
+        }
     }
 }
 
@@ -219,15 +245,28 @@ pub struct Solution {
     pub eval: MeshEval,
 }
 
+/// The mesh force's departure from the mean-stiffness spring the modes already hold, on each
+/// present normal at approaches y: P_0 = k_mean y_0 - force_0 along the line of action, and
+/// P_d = -force_d on the others (docs/model.md §7). The one place it is written.
+pub fn departure(k_mean: f64, present: &[bool; MAX_DIRS], y: &[f64; MAX_DIRS], ev: &MeshEval) -> [f64; MAX_DIRS] {
+    let mut p = [0.0; MAX_DIRS];
+    for d in 0..MAX_DIRS {
+        if present[d] {
+            p[d] = if d == NOMINAL { nominal_departure(k_mean, y[d], ev.force[d]) } else { -ev.force[d] };
+        }
+    }
+    p
+}
+
+/// `departure` along the line of action alone: the scalar solve's.
+#[inline]
+fn nominal_departure(k_mean: f64, y0: f64, force0: f64) -> f64 {
+    k_mean * y0 - force0
+}
+
 impl Coupling {
     fn departure(&self, y: &[f64; MAX_DIRS], ev: &MeshEval) -> [f64; MAX_DIRS] {
-        let mut p = [0.0; MAX_DIRS];
-        for d in 0..MAX_DIRS {
-            if self.present[d] {
-                p[d] = if d == NOMINAL { self.k_mean * y[d] - ev.force[d] } else { -ev.force[d] };
-            }
-        }
-        p
+        departure(self.k_mean, &self.present, y, ev)
     }
 
     fn residual(&self, dirs: &Dirs, y: &[f64; MAX_DIRS], p: &[f64; MAX_DIRS]) -> [f64; MAX_DIRS] {
@@ -291,7 +330,7 @@ fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Option<Solut
     let mut y = [c.y_free[NOMINAL], 0.0, 0.0, 0.0];
     let mut ev = law.evaluate(pairs, &y);
     for _ in 0..40 {
-        let p = k * y[0] - ev.force[0];
+        let p = nominal_departure(k, y[0], ev.force[0]);
         let r = y[0] - c.y_free[0] - a * p;
         if r == 0.0 {
             return Some(Solution { y, p: [p, 0.0, 0.0, 0.0], eval: ev });
@@ -300,7 +339,7 @@ fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Option<Solut
         next[0] = y[0] - r / (1.0 - a * (k - ev.slope[0]));
         let nev = law.evaluate(pairs, &next);
         if nev.pieces == ev.pieces {
-            let p = k * next[0] - nev.force[0];
+            let p = nominal_departure(k, next[0], nev.force[0]);
             return Some(Solution { y: next, p: [p, 0.0, 0.0, 0.0], eval: nev });
         }
         y = next;

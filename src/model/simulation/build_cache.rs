@@ -9,7 +9,6 @@
 use std::sync::{Arc, Mutex};
 
 use super::*;
-use crate::model::ContactModel;
 
 /// What a build takes from the cache.
 #[derive(Clone)]
@@ -30,8 +29,7 @@ fn build(params: &Parameters) -> Result<Shared, ParameterError> {
     let fault = ToothFault::new(params, &geo)?;
     let stiffness = MeshStiffness::new(params, &geo);
     let system = System::new(params, &geo, stiffness.mean);
-    // Corner contact belongs to the unilateral law; the linear law has no contact loss to limit.
-    let corner = (params.corner_contact && params.contact_model == ContactModel::Unilateral).then(|| {
+    let corner = (params.corner_contact && ContactLaw::has_corner_contact(params.contact_model)).then(|| {
         let k = (stiffness.pair.eval(geo.s_start), stiffness.pair.eval(geo.s_end));
         CornerContact::new(&geo, params.module, params.dedendum_coefficient, params.fillet_radius_coefficient, k, fault.as_ref())
     });

@@ -218,8 +218,7 @@ impl Simulation {
                     direction: nrm.direction(),
                     stiffness: p.stiffness,
                     drive_offset: p.reachable().then_some(p.profile_error + p.offset),
-                    back_offset: (p.kind == PairKind::Path && self.law.model == crate::model::parameters::ContactModel::Unilateral)
-                        .then_some(p.profile_error + self.law.clearance),
+                    back_offset: self.law.back_offset(p),
                     force,
                     piece,
                 }

@@ -192,10 +192,7 @@ impl Simulation {
             y[d] = (0..na).map(|a| c[d][a] * st.eta[a]).sum();
         }
         let ev = self.law.evaluate(&pos.pairs[..pos.n], &y);
-        let mut p = [0.0; MAX_DIRS];
-        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
-            p[d] = if d == NOMINAL { self.stiffness.mean * y[d] - ev.force[d] } else { -ev.force[d] };
-        }
+        let p = mesh_force::departure(self.stiffness.mean, &pos.present, &y, &ev);
         let st = &mut self.state;
         for (a, m) in st.mesh_modal.iter_mut().enumerate().take(na) {
             *m = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
