@@ -8,7 +8,13 @@
 
 use std::sync::{Arc, Mutex};
 
-use super::*;
+use crate::model::corner_contact::CornerContact;
+use crate::model::geometry::Geometry;
+use crate::model::mesh_force::ContactLaw;
+use crate::model::mesh_stiffness::MeshStiffness;
+use crate::model::parameters::{ParameterError, Parameters};
+use crate::model::system::System;
+use crate::model::tooth_fault::ToothFault;
 
 /// What a build takes from the cache.
 #[derive(Clone)]

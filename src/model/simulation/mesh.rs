@@ -1,7 +1,17 @@
-//! Mesh kinematics: which pairs can touch at a mesh position, their contact normals, stiffness
-//! and offsets (docs/model.md §5), their participation in the modes, and reports of them.
+//! The mesh (docs/model.md §1–5, §7): the gears' geometry, mesh stiffness, profile deviations,
+//! tooth fault and corner-contact tables, and from them which pairs can touch at a mesh position,
+//! with their contact normals, stiffness and offsets; the zones a pair passes through and the
+//! exact mesh position after it changes zone. Knows nothing of modes or of the contact law.
 
-use super::*;
+use std::sync::Arc;
+
+use crate::model::contact_normal::Normal;
+use crate::model::corner_contact::{CornerContact, COS, GAP, GEAR_ARM, PINION_ARM, SIN};
+use crate::model::geometry::Geometry;
+use crate::model::mesh_force::{Pair, PairKind, APPROACH, FAULT, MAX_DIRS, MAX_PAIRS, NOMINAL, RECESS};
+use crate::model::mesh_stiffness::MeshStiffness;
+use crate::model::profile_deviation::ProfileDeviations;
+use crate::model::tooth_fault::{ToothFault, NO_CONTACT};
 
 /// Everything the contact law needs at one mesh position. Slot i holds the pair m = i - 1 base
 /// pitches older than the newest pair inside the path, so slots shift with the mesh index exactly
@@ -41,26 +51,59 @@ pub(super) enum Zone {
     Recess,
 }
 
-/// One pair as the tests and users inspect it: where it is, how it touches and what it carries.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PairReport {
-    pub kind: PairKind,
-    /// Pinion roll distance of the pair's (virtual) contact point on the line of action, m.
-    pub roll: f64,
-    /// Gradient of the drive-flank approach with respect to the 13 DOFs (its contact normal).
-    pub direction: Vec13,
-    pub stiffness: f64,
-    /// Constant part of the drive compression: profile errors + fault error - corner gap, m;
-    /// None where the drive flank cannot touch (cut away).
-    pub drive_offset: Option<f64>,
-    /// Constant part of the back compression (profile errors + 2b) for pairs inside the path.
-    pub back_offset: Option<f64>,
-    /// Force now, positive pushing on the drive flank, negative pushing on the back flank, N.
-    pub force: f64,
-    pub piece: Piece,
+pub(super) struct Mesh {
+    pub(super) geo: Arc<Geometry>,
+    pub(super) stiffness: Arc<MeshStiffness>,
+    pub(super) profiles: ProfileDeviations,
+    pub(super) fault: Option<Arc<ToothFault>>,
+    pub(super) corner: Option<Arc<CornerContact>>,
+    /// Teeth of the pinion and the gear.
+    teeth: (i64, i64),
+    /// The line of action as a contact normal: fixed, so computed once rather than every step.
+    nominal: Normal,
+    /// Zone boundaries in travel space (s - s_start): corner reach before A, the path, corner
+    /// reach after E. Without corner contact the outer two equal the inner two.
+    bounds: [f64; 4],
+    /// The bounds modulo the base pitch: the travels at which some pair changes zone.
+    thresholds: [f64; 4],
 }
 
-impl Simulation {
+/// The next zone change inside a motion of the mesh: the fraction of the motion at which it
+/// happens, and the mesh position just after it.
+pub(super) struct ZoneChange {
+    pub(super) theta: f64,
+    target: f64,
+    m: i64,
+    bound: f64,
+}
+
+impl Mesh {
+    pub(super) fn new(
+        geo: Arc<Geometry>,
+        stiffness: Arc<MeshStiffness>,
+        profiles: ProfileDeviations,
+        fault: Option<Arc<ToothFault>>,
+        corner: Option<Arc<CornerContact>>,
+        teeth: (u32, u32),
+    ) -> Self {
+        let bounds = match &corner {
+            Some(c) => [-c.approach.reach(), 0.0, geo.length, geo.length + c.recess.reach()],
+            None => [0.0, 0.0, geo.length, geo.length],
+        };
+        let pb = geo.base_pitch;
+        Mesh {
+            nominal: Normal::from_angle(geo.pressure_angle, geo.pinion.base, geo.gear.base),
+            thresholds: bounds.map(|b| b - pb * (b / pb).floor()),
+            bounds,
+            teeth: (teeth.0 as i64, teeth.1 as i64),
+            geo,
+            stiffness,
+            profiles,
+            fault,
+            corner,
+        }
+    }
+
     #[inline]
     pub(super) fn zone(&self, x: f64) -> Zone {
         let b = &self.bounds;
@@ -78,15 +121,15 @@ impl Simulation {
     }
 
     /// The pairs that can touch at a mesh travel, with their normals.
-    pub(super) fn mesh_at(&self, index: i64, travel: f64) -> MeshPosition {
+    pub(super) fn at(&self, index: i64, travel: f64) -> MeshPosition {
         let mut pos = MeshPosition::empty();
-        self.mesh_at_into(index, travel, &mut pos);
+        self.at_into(index, travel, &mut pos);
         pos
     }
 
-    pub(super) fn mesh_at_into(&self, index: i64, travel: f64, pos: &mut MeshPosition) {
+    pub(super) fn at_into(&self, index: i64, travel: f64, pos: &mut MeshPosition) {
         let geo = &self.geo;
-        let (zp, zg) = (self.params.pinion.teeth as i64, self.params.gear.teeth as i64);
+        let (zp, zg) = self.teeth;
         let alpha = geo.pressure_angle;
         let nominal = self.nominal;
         // Slot 0 holds the pair one base pitch younger than the newest in the path: the next teeth.
@@ -166,80 +209,70 @@ impl Simulation {
         }
     }
 
-    /// Modal participation of every present normal (the nominal one precomputed).
-    pub(super) fn participations(&self, pos: &MeshPosition) -> [[f64; NDOF]; MAX_DIRS] {
-        let mut c = [[0.0; NDOF]; MAX_DIRS];
-        self.participations_into(&pos.present, &pos.normals, &mut c);
-        c
+    /// The mesh position just after the pair `m` slots old at `index` passes the zone boundary
+    /// `bound` (travel `target`, unwrapped relative to `index`) in the direction of `delta`.
+    fn after_event(&self, index: i64, target: f64, m: i64, bound: f64, delta: f64) -> (i64, f64) {
+        let pb = self.geo.base_pitch;
+        let pair = index - m; // the pair's identity does not change with the index
+        let k = (target / pb).floor();
+        let (mut index, mut travel) = (index + k as i64, target - k * pb);
+        let far = self.zone(bound + delta.signum() * 1e-12);
+        // Nudge across the threshold in floating point until the pair is on the far side.
+        for _ in 0..64 {
+            if travel >= pb {
+                travel = 0.0;
+                index += 1;
+            }
+            if travel < 0.0 {
+                travel = pb.next_down();
+                index -= 1;
+            }
+            if self.zone(travel + (index - pair) as f64 * pb) == far {
+                break;
+            }
+            travel = if delta > 0.0 { travel.next_up() } else { travel.next_down() };
+        }
+        (index, travel)
     }
 
-    pub(super) fn participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut [[f64; NDOF]; MAX_DIRS]) {
-        let na = self.modal.na;
-        c[NOMINAL][..na].copy_from_slice(&self.modal.b_nom[..na]);
-        for d in 1..MAX_DIRS {
-            if present[d] {
-                self.modal.participation(&normals[d], &mut c[d]);
+    /// The first zone change of a motion from travel `t0` by `delta` (a pair passes a zone
+    /// boundary where the travel passes it modulo the base pitch), if one lies strictly inside.
+    pub(super) fn next_zone_change(&self, t0: f64, delta: f64) -> Option<ZoneChange> {
+        let pb = self.geo.base_pitch;
+        let mut first: Option<ZoneChange> = None;
+        if delta == 0.0 {
+            return None;
+        }
+        for (&bound, &e) in self.bounds.iter().zip(&self.thresholds) {
+            // The next travel at which it passes e (t0 and e both lie in [0, pb)): comparisons
+            // give what (t0 - e) / pb rounded towards the motion would, without a division.
+            let target = if delta > 0.0 {
+                if t0 < e {
+                    e
+                } else {
+                    e + pb
+                }
+            } else if t0 > e {
+                e
+            } else {
+                e - pb
+            };
+            let dist = target - t0;
+            if dist.abs() >= delta.abs() {
+                continue;
+            }
+            let theta = dist / delta;
+            if theta > 0.0 && theta < 1.0 && first.as_ref().is_none_or(|f| theta < f.theta) {
+                // The pair at the boundary: travel target + m pb = bound.
+                let m = ((bound - target) / pb).round();
+                first = Some(ZoneChange { theta, target, m: m as i64, bound });
             }
         }
+        first
     }
 
-    /// Every pair that can touch now, with its geometry and force.
-    pub fn pairs(&self) -> Vec<PairReport> {
-        let st = &self.state;
-        self.pair_reports(st.mesh_index, st.mesh_travel, Some(&st.solution.y))
-    }
-
-    /// The pairs at an accumulated motor angle (the rigid mesh position), without forces: the
-    /// data an independent static or dynamic solution needs.
-    pub fn pairs_at_motor_angle(&self, motor_angle: f64) -> Vec<PairReport> {
-        let total = self.geo.pinion.base * motor_angle;
-        let pb = self.geo.base_pitch;
-        let index = (total / pb).floor();
-        self.pair_reports(index as i64, total - index * pb, None)
-    }
-
-    pub(super) fn pair_reports(&self, index: i64, travel: f64, y: Option<&[f64; MAX_DIRS]>) -> Vec<PairReport> {
-        let pos = self.mesh_at(index, travel);
-        (0..pos.n)
-            .filter(|&i| pos.pairs[i].stiffness > 0.0)
-            .map(|i| {
-                let p = &pos.pairs[i];
-                let nrm = &pos.normals[p.dir as usize];
-                let (force, piece) = match y {
-                    Some(y) => {
-                        let (f, _, piece) = self.law.pair_force(p, y);
-                        (f, piece)
-                    }
-                    None => (0.0, Piece::Open),
-                };
-                PairReport {
-                    kind: p.kind,
-                    roll: self.geo.s_start + travel + (i as f64 - 1.0) * self.geo.base_pitch,
-                    direction: nrm.direction(),
-                    stiffness: p.stiffness,
-                    drive_offset: p.reachable().then_some(p.profile_error + p.offset),
-                    back_offset: self.law.back_offset(p),
-                    force,
-                    piece,
-                }
-            })
-            .collect()
-    }
-
-    /// Generalised mesh force on the DOFs (already with the minus sign: it enters the right-hand
-    /// side) for a physical displacement q at a mesh travel, straight from the contact law. For an
-    /// independent integrator; the step loop never calls it.
-    pub fn mesh_generalised_force(&self, motor_angle: f64, q: &Vec13) -> Vec13 {
-        let total = self.geo.pinion.base * motor_angle;
-        let pb = self.geo.base_pitch;
-        let index = (total / pb).floor();
-        let pos = self.mesh_at(index as i64, total - index * pb);
-        let g: [Vec13; MAX_DIRS] = std::array::from_fn(|d| pos.normals[d].direction());
-        let mut y = [0.0; MAX_DIRS];
-        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
-            y[d] = g[d].dot(q);
-        }
-        let ev = self.law.evaluate(&pos.pairs[..pos.n], &y);
-        -(0..MAX_DIRS).fold(Vec13::zeros(), |acc, d| acc + g[d] * ev.force[d])
+    /// The mesh position just after a zone change of a motion by `delta` from mesh index `index`.
+    pub(super) fn after_zone_change(&self, index: i64, c: &ZoneChange, delta: f64) -> (i64, f64) {
+        self.after_event(index, c.target, c.m, c.bound, delta)
     }
 }

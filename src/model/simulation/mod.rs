@@ -10,28 +10,30 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::contact_normal::{Normal, IN_PLANE};
-use super::corner_contact::{CornerContact, COS, GAP, GEAR_ARM, PINION_ARM, SIN};
+use super::corner_contact::CornerContact;
 use super::geometry::Geometry;
 use super::inspection::GearInspection;
-use super::mesh_force::{self, ContactLaw, Coupling, Pair, PairKind, Piece, Solution, APPROACH, FAULT, MAX_DIRS, NOMINAL, RECESS};
+use super::mesh_force::{ContactLaw, Solution};
 use super::mesh_stiffness::MeshStiffness;
 use super::parameters::{check_ranges, ParameterError, Parameters};
 use super::profile_deviation::ProfileDeviations;
-use super::system::*;
-use super::tooth_fault::{ToothFault, NO_CONTACT};
+use super::system::{System, BRAKE_ROT, GEAR_ROT, GEAR_TILT_X, GEAR_TILT_Y, NDOF, PINION_ROT, PINION_TILT_X, PINION_TILT_Y};
+use super::tooth_fault::ToothFault;
 
 mod build_cache;
+mod contact_solve;
 mod events;
 mod mesh;
 mod modal_integrator;
 mod outputs;
+mod reports;
 mod step;
 
 pub use build_cache::clear_build_cache;
-pub use mesh::PairReport;
-use mesh::{MeshPosition, EMPTY};
-use modal_integrator::{EndWeights, History, ModalIntegrator, StepCache};
+use contact_solve::ContactSolve;
+use mesh::{Mesh, MeshPosition};
+use modal_integrator::{ModalIntegrator, StepCache};
+pub use reports::PairReport;
 pub use step::internal_steps;
 
 /// Inputs of docs/model.md §8, held constant over an interval.
@@ -141,17 +143,18 @@ pub struct State {
 
 pub use super::mesh_force::MAX_PAIRS;
 
+/// A simulation composes three parts, each in its own file: the mesh (which pairs touch where,
+/// `mesh.rs`), the modal integrator (the modes and their exact step, `modal_integrator.rs`) and
+/// the contact solve (the mesh force under the contact law, `contact_solve.rs`); it owns the
+/// state and steps it (`step.rs`, `events.rs`) and reads the outputs from it (`outputs.rs`).
 pub struct Simulation {
     params: Parameters,
-    geo: std::sync::Arc<Geometry>,
-    /// The line of action as a contact normal: fixed, so computed once rather than every step.
-    nominal: Normal,
-    stiffness: std::sync::Arc<MeshStiffness>,
-    profiles: ProfileDeviations,
-    fault: Option<std::sync::Arc<ToothFault>>,
-    corner: Option<std::sync::Arc<CornerContact>>,
+    /// Geometry, stiffness, profiles, fault and corner tables, zones.
+    mesh: Mesh,
     system: std::sync::Arc<System>,
-    law: ContactLaw,
+    /// The contact law and the implicit solve of the mesh force.
+    contact: ContactSolve,
+    /// Gear-to-pinion speed ratio of the rigid rotation, z_p / z_g.
     ratio: f64,
     /// The active modes, their participations and their step coefficients.
     modal: ModalIntegrator,
@@ -159,11 +162,6 @@ pub struct Simulation {
     cache: Option<Box<StepCache>>,
     /// Coefficients of the pieces of a split step, filled in place.
     piece: Option<Box<StepCache>>,
-    /// Zone boundaries in travel space (s - s_start): corner reach before A, the path, corner
-    /// reach after E. Without corner contact the outer two equal the inner two.
-    bounds: [f64; 4],
-    /// The bounds modulo the base pitch: the travels at which some pair changes zone.
-    thresholds: [f64; 4],
     // Boxed, and swapped with the step buffers rather than copied: a step only moves pointers.
     state: Box<State>,
     /// The mesh position of `state`, kept so event location need not rebuild it.
@@ -202,11 +200,6 @@ impl Simulation {
         let profiles = ProfileDeviations::with_geometry(&params, &geo)?;
         let ratio = params.pinion.teeth as f64 / params.gear.teeth as f64;
         let law = ContactLaw { model: params.contact_model, clearance: 2.0 * params.half_backlash };
-        let bounds = match &corner {
-            Some(c) => [-c.approach.reach(), 0.0, geo.length, geo.length + c.recess.reach()],
-            None => [0.0, 0.0, geo.length, geo.length],
-        };
-        let geo_pb = geo.base_pitch;
         let modal = ModalIntegrator::new(&system, ratio);
         let state = State {
             time: 0.0,
@@ -224,22 +217,16 @@ impl Simulation {
             fault_error: 0.0,
         };
         let (geo_gear_base, stiffness_mean) = (geo.gear.base, stiffness.mean);
+        let teeth = (params.pinion.teeth, params.gear.teeth);
         let mut sim = Simulation {
             params,
-            nominal: Normal::from_angle(geo.pressure_angle, geo.pinion.base, geo.gear.base),
-            geo,
-            stiffness,
-            profiles,
-            fault,
-            corner,
+            mesh: Mesh::new(geo, stiffness, profiles, fault, corner, teeth),
             system,
-            law,
+            contact: ContactSolve::new(law, stiffness_mean),
             ratio,
             modal,
             cache: None,
             piece: Some(Box::new(StepCache::empty())),
-            bounds,
-            thresholds: bounds.map(|b| b - geo_pb * (b / geo_pb).floor()),
             state: Box::new(state),
             pos: Box::new(MeshPosition::empty()),
             next: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()) }),
@@ -247,7 +234,7 @@ impl Simulation {
             static_deflection: inputs.brake_torque / geo_gear_base / stiffness_mean,
             derived: std::sync::OnceLock::new(),
         };
-        *sim.pos = sim.mesh_at(0, 0.0);
+        *sim.pos = sim.mesh.at(0, 0.0);
         sim.static_equilibrium();
         Ok(sim)
     }
@@ -257,26 +244,26 @@ impl Simulation {
     }
 
     pub fn geometry(&self) -> &Geometry {
-        &self.geo
+        &self.mesh.geo
     }
 
     pub fn mesh_stiffness(&self) -> &MeshStiffness {
-        &self.stiffness
+        &self.mesh.stiffness
     }
 
     pub fn profile_deviations(&self) -> &ProfileDeviations {
-        &self.profiles
+        &self.mesh.profiles
     }
 
     /// The inspection of the pinion (true) or the gear (docs/model.md §3.1).
     pub fn inspection(&self, pinion: bool) -> GearInspection {
-        self.profiles.inspection(pinion)
+        self.mesh.profiles.inspection(pinion)
     }
 
     fn derived(&self) -> &([Option<u32>; 2], f64) {
         self.derived.get_or_init(|| {
-            let p = &self.profiles;
-            ([self.inspection(true).class(&p.pinion_frame), self.inspection(false).class(&p.gear_frame)], p.kinematic_error(&self.geo))
+            let p = &self.mesh.profiles;
+            ([self.inspection(true).class(&p.pinion_frame), self.inspection(false).class(&p.gear_frame)], p.kinematic_error(&self.mesh.geo))
         })
     }
 
@@ -297,12 +284,12 @@ impl Simulation {
     }
 
     pub fn tooth_fault(&self) -> Option<&ToothFault> {
-        self.fault.as_deref()
+        self.mesh.fault.as_deref()
     }
 
     /// Corner-contact tables (None with `corner_contact` off or the linear law).
     pub fn corner_contact(&self) -> Option<&CornerContact> {
-        self.corner.as_deref()
+        self.mesh.corner.as_deref()
     }
 
     pub fn system(&self) -> &System {
@@ -337,7 +324,7 @@ impl Simulation {
         if !nums.iter().chain(arrays).all(|x| x.is_finite()) {
             return Err("the model state holds a non-finite number".into());
         }
-        if !(s.mesh_travel >= 0.0 && s.mesh_travel < self.geo.base_pitch) {
+        if !(s.mesh_travel >= 0.0 && s.mesh_travel < self.mesh.geo.base_pitch) {
             return Err(format!("mesh travel {} m in the state lies outside the base pitch", s.mesh_travel));
         }
         if s.history_step < 0.0 {
@@ -378,7 +365,7 @@ impl Simulation {
 
     /// Restore a snapshot taken from this simulation (same parameters).
     pub fn set_state(&mut self, s: State) {
-        *self.pos = self.mesh_at(s.mesh_index, s.mesh_travel);
+        *self.pos = self.mesh.at(s.mesh_index, s.mesh_travel);
         *self.state = s;
     }
 }

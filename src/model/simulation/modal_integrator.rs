@@ -7,6 +7,7 @@
 
 use crate::maths;
 use crate::model::contact_normal::Normal;
+use crate::model::mesh_force::{MAX_DIRS, NOMINAL};
 use crate::model::modal_step::StepCoefficients;
 use crate::model::system::{System, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, NDOF, PINION_ROT, PINION_X, PINION_Y};
 
@@ -144,6 +145,24 @@ impl ModalIntegrator {
         let r = &self.rows;
         for (a, o) in out.iter_mut().enumerate().take(self.na) {
             *o = nrm.approach(&[r[PINION_X][a], r[PINION_Y][a], r[PINION_ROT][a], r[GEAR_X][a], r[GEAR_Y][a], r[GEAR_ROT][a]]);
+        }
+    }
+
+    /// Modal participation of every present normal (the nominal one precomputed).
+    pub(super) fn participations(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS]) -> [[f64; NDOF]; MAX_DIRS] {
+        let mut c = [[0.0; NDOF]; MAX_DIRS];
+        self.participations_into(present, normals, &mut c);
+        c
+    }
+
+    /// `participations`, into `c`.
+    pub(super) fn participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut [[f64; NDOF]; MAX_DIRS]) {
+        let na = self.na;
+        c[NOMINAL][..na].copy_from_slice(&self.b_nom[..na]);
+        for d in 1..MAX_DIRS {
+            if present[d] {
+                self.participation(&normals[d], &mut c[d]);
+            }
         }
     }
 

@@ -1,8 +1,12 @@
 //! Outputs from the state (docs/model.md §8): physical DOFs from the modal state, accelerations,
 //! the sensor signal and every output of the FMU.
 
-use super::*;
 use crate::maths;
+use crate::model::mesh_force::{Piece, MAX_DIRS};
+use crate::model::system::{Vec13, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, GEAR_Z, NDOF, PINION_ROT, PINION_X, PINION_Y, PINION_Z};
+use crate::model::tooth_fault::NO_CONTACT;
+
+use super::{Outputs, Simulation};
 
 impl Simulation {
     /// Modal accelerations from the equations of motion at the current state and mesh force.
@@ -49,7 +53,7 @@ impl Simulation {
         let pin_acc = [a(PINION_X), a(PINION_Y), a(PINION_Z)];
         let gear_acc = [a(GEAR_X), a(GEAR_Y), a(GEAR_Z)];
         let sol = &st.solution;
-        let alpha = self.geo.pressure_angle;
+        let alpha = self.mesh.geo.pressure_angle;
         let pos = &self.pos;
         let (mut fx, mut fy) = (0.0, 0.0);
         for d in 0..MAX_DIRS {
@@ -74,7 +78,7 @@ impl Simulation {
             mesh_contact_angle: contact_angle,
             mesh_force: sol.eval.total_force(),
             mesh_stiffness: sol.eval.total_slope(),
-            mesh_transmission_error: self.geo.pinion.base * q(PINION_ROT) - self.geo.gear.base * q(GEAR_ROT),
+            mesh_transmission_error: self.mesh.geo.pinion.base * q(PINION_ROT) - self.mesh.geo.gear.base * q(GEAR_ROT),
             mesh_pairs_in_contact: sol.eval.pairs_in_contact,
             mesh_in_contact: sol.eval.pairs_in_contact > 0,
             fault_displacement_error: if st.fault_error == NO_CONTACT { 0.0 } else { st.fault_error },

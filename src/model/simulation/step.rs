@@ -1,7 +1,13 @@
 //! Stepping: the static start, the exact modal step with the implicit mesh force, split at
 //! contact and pair-change events (docs/model.md §7).
 
-use super::*;
+use crate::model::contact_normal::IN_PLANE;
+use crate::model::mesh_force::{PairKind, Solution, APPROACH, FAULT, MAX_DIRS, RECESS};
+use crate::model::system::NDOF;
+
+use super::mesh::EMPTY;
+use super::modal_integrator::{History, StepCache};
+use super::{Buf, Inputs, SimError, Simulation, State};
 
 /// A history step shorter than this fraction of the step is not used: a parabola through close
 /// points amplifies what the force does beyond second order.
@@ -36,20 +42,11 @@ impl Simulation {
         let m = &self.modal;
         let na = m.na;
         let w2 = m.omega_squared();
-        let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        let pos = self.mesh.at(self.state.mesh_index, self.state.mesh_travel);
         *self.pos = pos;
-        let c = self.participations(&pos);
+        let c = m.participations(&pos.present, &pos.normals);
         let tb = self.state.inputs.brake_torque;
-        let mut cp = Coupling { k_mean: self.stiffness.mean, present: pos.present, ..Default::default() };
-        for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
-            for a in 0..na {
-                cp.y_free[d] += c[d][a] * m.b_brake[a] * tb / w2[a];
-            }
-            for e in (0..MAX_DIRS).filter(|&e| pos.present[e]) {
-                cp.a[d][e] = (0..na).map(|a| c[d][a] * c[e][a] / w2[a]).sum();
-            }
-        }
-        let sol = mesh_force::solve(&self.law, &pos.pairs[..pos.n], &cp);
+        let sol = self.contact.static_start(m, &pos, &c, &w2, tb);
         let st = &mut self.state;
         for a in 0..na {
             let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
@@ -183,21 +180,20 @@ impl Simulation {
     /// Re-evaluate the mesh force at the current displacement (after a zone change).
     pub(super) fn refresh_mesh_force(&mut self) {
         let na = self.modal.na;
-        let pos = self.mesh_at(self.state.mesh_index, self.state.mesh_travel);
+        let pos = self.mesh.at(self.state.mesh_index, self.state.mesh_travel);
         *self.pos = pos;
-        let c = self.participations(&pos);
+        let c = self.modal.participations(&pos.present, &pos.normals);
         let st = &self.state;
         let mut y = [0.0; MAX_DIRS];
         for d in (0..MAX_DIRS).filter(|&d| pos.present[d]) {
             y[d] = (0..na).map(|a| c[d][a] * st.eta[a]).sum();
         }
-        let ev = self.law.evaluate(&pos.pairs[..pos.n], &y);
-        let p = mesh_force::departure(self.stiffness.mean, &pos.present, &y, &ev);
+        let sol = self.contact.at_approaches(&pos, y);
         let st = &mut self.state;
         for (a, m) in st.mesh_modal.iter_mut().enumerate().take(na) {
-            *m = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
+            *m = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
         }
-        st.solution = Solution { y, p, eval: ev };
+        st.solution = sol;
         st.fault_angle = pos.fault_angle;
         st.fault_error = pos.fault_error;
     }
@@ -207,7 +203,7 @@ impl Simulation {
         let na = self.modal.na;
         let omega = from.inputs.motor_speed;
         let tb = from.inputs.brake_torque;
-        let pb = self.geo.base_pitch;
+        let pb = self.mesh.geo.base_pitch;
         let st = &mut *out.state;
         // Field by field rather than a copy of the whole state: the modal arrays are written
         // below for the active modes, and beyond them every state holds zeros (`check_state`).
@@ -216,7 +212,7 @@ impl Simulation {
         st.mesh_index = from.mesh_index;
         // Rigid-body kinematics: the mesh advances with the motor angle.
         st.motor_angle = from.motor_angle + omega * h;
-        st.mesh_travel = from.mesh_travel + self.geo.pinion.base * omega * h;
+        st.mesh_travel = from.mesh_travel + self.mesh.geo.pinion.base * omega * h;
         while st.mesh_travel >= pb {
             st.mesh_travel -= pb;
             st.mesh_index += 1;
@@ -248,7 +244,7 @@ impl Simulation {
         );
         let (eta_f, v_f, w) = (&free.eta, &free.eta_dot, &free.weights);
         let pos = &mut *out.pos;
-        self.mesh_at_into(st.mesh_index, st.mesh_travel, pos);
+        self.mesh.at_into(st.mesh_index, st.mesh_travel, pos);
         let corners = pos.present[APPROACH] || pos.present[RECESS];
         let mut c = [[0.0; NDOF]; MAX_DIRS];
         // Corner pairs carry load a small share of the time. First solve without them; if their
@@ -269,7 +265,7 @@ impl Simulation {
                 *p = EMPTY;
             }
             let present = [true, pos.present[FAULT], false, false];
-            let mut sol = self.coupled_solve(&reduced[..pos.n], &present, &pos.normals, eta_f, w, &mut c);
+            let mut sol = self.contact.step(&self.modal, &reduced[..pos.n], &present, &pos.normals, eta_f, w, &mut c);
             apply(st, &c, &sol);
             let q = IN_PLANE.map(|d| self.modal.dof(d, &st.eta));
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
@@ -277,43 +273,17 @@ impl Simulation {
             }
             let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
             if closed {
-                sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
+                sol = self.contact.step(&self.modal, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
                 apply(st, &c, &sol);
             }
             sol
         } else {
-            let sol = self.coupled_solve(&pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
+            let sol = self.contact.step(&self.modal, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
             apply(st, &c, &sol);
             sol
         };
         st.solution = sol;
         st.fault_angle = pos.fault_angle;
         st.fault_error = pos.fault_error;
-    }
-
-    /// The implicit mesh-force solve of one step over the normals present in `pos`, with their
-    /// modal participations.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn coupled_solve(
-        &self,
-        pairs: &[Pair],
-        present: &[bool; MAX_DIRS],
-        normals: &[Normal; MAX_DIRS],
-        eta_f: &[f64; NDOF],
-        w: &EndWeights,
-        c: &mut [[f64; NDOF]; MAX_DIRS],
-    ) -> Solution {
-        let na = self.modal.na;
-        self.participations_into(present, normals, c);
-        let mut cp = Coupling { k_mean: self.stiffness.mean, present: *present, ..Default::default() };
-        for d in (0..MAX_DIRS).filter(|&d| present[d]) {
-            cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
-            for e in (d..MAX_DIRS).filter(|&e| present[e]) {
-                let v = if d == NOMINAL && e == NOMINAL { w.a00 } else { (0..na).map(|a| w.end_q[a] * c[d][a] * c[e][a]).sum() };
-                cp.a[d][e] = v;
-                cp.a[e][d] = v;
-            }
-        }
-        mesh_force::solve(&self.law, pairs, &cp)
     }
 }
