@@ -9,7 +9,7 @@ use crate::model::mesh_force::{self, ContactLaw, Coupling, Pair, Solution, MAX_D
 use crate::model::system::NDOF;
 
 use super::mesh::MeshPosition;
-use super::modal_integrator::{EndWeights, ModalIntegrator};
+use super::modal_integrator::{EndWeights, ModalIntegrator, Participations};
 
 pub(super) struct ContactSolve {
     pub(super) law: ContactLaw,
@@ -23,8 +23,8 @@ impl ContactSolve {
     }
 
     /// The implicit mesh-force solve of one step over the `present` normals: approaches
-    /// `y = y_free + A P` with the free response `eta_f` and the end weights `w`; `c` receives
-    /// the normals' modal participations.
+    /// `y = y_free + A P` with the free response `eta_f` and the end weights `w`; `c`, whose
+    /// nominal row holds the nominal participation, receives the other normals'.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn step(
         &self,
@@ -34,10 +34,10 @@ impl ContactSolve {
         normals: &[Normal; MAX_DIRS],
         eta_f: &[f64; NDOF],
         w: &EndWeights,
-        c: &mut [[f64; NDOF]; MAX_DIRS],
+        c: &mut Participations,
     ) -> Solution {
         let na = modal.na;
-        modal.participations_into(present, normals, c);
+        modal.moving_participations_into(present, normals, c);
         let mut cp = Coupling { k_mean: self.k_mean, present: *present, ..Default::default() };
         for d in (0..MAX_DIRS).filter(|&d| present[d]) {
             cp.y_free[d] = (0..na).map(|a| c[d][a] * eta_f[a]).sum();
@@ -56,7 +56,7 @@ impl ContactSolve {
         &self,
         modal: &ModalIntegrator,
         pos: &MeshPosition,
-        c: &[[f64; NDOF]; MAX_DIRS],
+        c: &Participations,
         w2: &[f64; NDOF],
         tb: f64,
     ) -> Solution {

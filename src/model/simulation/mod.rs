@@ -32,7 +32,7 @@ mod step;
 pub use build_cache::clear_build_cache;
 use contact_solve::ContactSolve;
 use mesh::{Mesh, MeshPosition};
-use modal_integrator::{ModalIntegrator, StepCache};
+use modal_integrator::{ModalIntegrator, Participations, StepCache};
 pub use reports::PairReport;
 pub use step::internal_steps;
 
@@ -180,6 +180,8 @@ pub struct Simulation {
 struct Buf {
     state: Box<State>,
     pos: Box<MeshPosition>,
+    /// Scratch for the step's participations, the nominal row kept filled.
+    part: Box<Participations>,
 }
 
 impl Simulation {
@@ -201,6 +203,7 @@ impl Simulation {
         let ratio = params.pinion.teeth as f64 / params.gear.teeth as f64;
         let law = ContactLaw { model: params.contact_model, clearance: 2.0 * params.half_backlash };
         let modal = ModalIntegrator::new(&system, ratio);
+        let rows = modal.participation_rows();
         let state = State {
             time: 0.0,
             motor_angle: 0.0,
@@ -229,8 +232,8 @@ impl Simulation {
             piece: Some(Box::new(StepCache::empty())),
             state: Box::new(state),
             pos: Box::new(MeshPosition::empty()),
-            next: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()) }),
-            spare: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()) }),
+            next: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()), part: rows.clone() }),
+            spare: Some(Buf { state: Box::new(state), pos: Box::new(MeshPosition::empty()), part: rows }),
             static_deflection: inputs.brake_torque / geo_gear_base / stiffness_mean,
             derived: std::sync::OnceLock::new(),
         };

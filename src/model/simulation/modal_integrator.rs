@@ -86,6 +86,9 @@ pub(super) struct History {
     pub(super) k_end: f64,
 }
 
+/// Each normal's participation in each active mode: row d for normal d.
+pub(super) type Participations = [[f64; NDOF]; MAX_DIRS];
+
 pub(super) struct ModalIntegrator {
     /// Number of active modes: those a force of the model reaches (`System::active`).
     pub(super) na: usize,
@@ -139,6 +142,7 @@ impl ModalIntegrator {
         self.rows[d][..self.na].iter().zip(modal).map(|(r, m)| r * m).sum()
     }
 
+    #[inline]
     /// Participation of each active mode in a contact normal: the normal's approach
     /// (`Normal::approach`) of the mode's in-plane shape.
     pub(super) fn participation(&self, nrm: &Normal, out: &mut [f64; NDOF]) {
@@ -149,21 +153,34 @@ impl ModalIntegrator {
     }
 
     /// Modal participation of every present normal (the nominal one precomputed).
-    pub(super) fn participations(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS]) -> [[f64; NDOF]; MAX_DIRS] {
+    pub(super) fn participations(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS]) -> Participations {
         let mut c = [[0.0; NDOF]; MAX_DIRS];
         self.participations_into(present, normals, &mut c);
         c
     }
 
     /// `participations`, into `c`.
-    pub(super) fn participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut [[f64; NDOF]; MAX_DIRS]) {
-        let na = self.na;
-        c[NOMINAL][..na].copy_from_slice(&self.b_nom[..na]);
+    pub(super) fn participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut Participations) {
+        c[NOMINAL] = self.b_nom;
+        self.moving_participations_into(present, normals, c);
+    }
+
+    /// The participations of the present normals other than the line of action, into `c`, whose
+    /// row NOMINAL already holds the nominal one (a step's buffer keeps it from `participation_rows`).
+    #[inline]
+    pub(super) fn moving_participations_into(&self, present: &[bool; MAX_DIRS], normals: &[Normal; MAX_DIRS], c: &mut Participations) {
         for d in 1..MAX_DIRS {
             if present[d] {
                 self.participation(&normals[d], &mut c[d]);
             }
         }
+    }
+
+    /// A buffer of participations with the nominal row filled, for `moving_participations_into`.
+    pub(super) fn participation_rows(&self) -> Box<Participations> {
+        let mut c = Box::new([[0.0; NDOF]; MAX_DIRS]);
+        c[NOMINAL] = self.b_nom;
+        c
     }
 
     /// Coefficients for a step of length h; with `quadratic`, also the third-order correction.
@@ -226,6 +243,43 @@ impl ModalIntegrator {
             out.weights.end_v[a] = c.bv1[a] + k_end * quad_v[a];
         }
         out
+    }
+
+    /// The end of a step: the free response plus the response to the departure forces `p` on
+    /// the `present` normals (participations `c`); the modal mesh force is the forces' sum.
+    // Always: called up to twice per step from one place, where the free response is at hand.
+    #[inline(always)]
+    pub(super) fn end_of_step(
+        &self,
+        free: &FreeResponse,
+        c: &Participations,
+        present: &[bool; MAX_DIRS],
+        p: &[f64; MAX_DIRS],
+        eta: &mut [f64; NDOF],
+        eta_dot: &mut [f64; NDOF],
+        mesh_modal: &mut [f64; NDOF],
+    ) {
+        // The present normals after the line of action, which is always present.
+        let mut dirs = [0usize; MAX_DIRS - 1];
+        let mut nd = 0;
+        for d in 1..MAX_DIRS {
+            if present[d] {
+                dirs[nd] = d;
+                nd += 1;
+            }
+        }
+        let dirs = &dirs[..nd];
+        let w = &free.weights;
+        for a in 0..self.na {
+            // In normal order, as a sum from -0.0 would add them: the same bits.
+            let mut fm = c[NOMINAL][a] * p[NOMINAL];
+            for &d in dirs {
+                fm += c[d][a] * p[d];
+            }
+            eta[a] = free.eta[a] + w.end_q[a] * fm;
+            eta_dot[a] = free.eta_dot[a] + w.end_v[a] * fm;
+            mesh_modal[a] = fm;
+        }
     }
 
     /// Modal accelerations from the equations of motion: brake torque `tb`, modal mesh force,

@@ -6,7 +6,7 @@ use crate::model::mesh_force::{PairKind, Solution, APPROACH, FAULT, MAX_DIRS, RE
 use crate::model::system::NDOF;
 
 use super::mesh::EMPTY;
-use super::modal_integrator::{History, StepCache};
+use super::modal_integrator::{History, Participations, StepCache};
 use super::{Buf, Inputs, SimError, Simulation, State};
 
 /// A history step shorter than this fraction of the step is not used: a parabola through close
@@ -200,7 +200,6 @@ impl Simulation {
 
     /// The state after a step of length h from `from` (coefficients for h in `cache`).
     pub(super) fn substep(&self, from: &State, h: f64, cache: &StepCache, out: &mut Buf) {
-        let na = self.modal.na;
         let omega = from.inputs.motor_speed;
         let tb = from.inputs.brake_torque;
         let pb = self.mesh.geo.base_pitch;
@@ -242,44 +241,44 @@ impl Simulation {
             tb,
             History { uses_parabola, k_prev, k_start, k_end },
         );
-        let (eta_f, v_f, w) = (&free.eta, &free.eta_dot, &free.weights);
+        let (eta_f, w) = (&free.eta, &free.weights);
         let pos = &mut *out.pos;
         self.mesh.at_into(st.mesh_index, st.mesh_travel, pos);
         let corners = pos.present[APPROACH] || pos.present[RECESS];
-        let mut c = [[0.0; NDOF]; MAX_DIRS];
+        let c = &mut *out.part;
+        // The end of the step for a solution: free response plus the departure force's.
+        let m = &self.modal;
+        let apply = |st: &mut State, c: &Participations, sol: &Solution| {
+            m.end_of_step(&free, c, &pos.present, &sol.p, &mut st.eta, &mut st.eta_dot, &mut st.mesh_modal)
+        };
         // Corner pairs carry load a small share of the time. First solve without them; if their
         // exact end-of-step compressions are then all <= 0 they are open, contribute nothing to
         // the other equations, and the reduced solution is the full one. Else solve with all.
-        // The end of the step for a solution: free response plus the departure force's.
-        let apply = |st: &mut State, c: &[[f64; NDOF]; MAX_DIRS], sol: &Solution| {
-            for a in 0..na {
-                let fm: f64 = (0..MAX_DIRS).filter(|&d| pos.present[d]).map(|d| c[d][a] * sol.p[d]).sum();
-                st.eta[a] = eta_f[a] + w.end_q[a] * fm;
-                st.eta_dot[a] = v_f[a] + w.end_v[a] * fm;
-                st.mesh_modal[a] = fm;
-            }
-        };
         let sol = if corners {
             let mut reduced = pos.pairs;
             for p in reduced[..pos.n].iter_mut().filter(|p| p.kind != PairKind::Path) {
                 *p = EMPTY;
             }
             let present = [true, pos.present[FAULT], false, false];
-            let mut sol = self.contact.step(&self.modal, &reduced[..pos.n], &present, &pos.normals, eta_f, w, &mut c);
-            apply(st, &c, &sol);
-            let q = IN_PLANE.map(|d| self.modal.dof(d, &st.eta));
+            // The corner normals take no force in the reduced solve: zero participations, as
+            // the terms of their (zero) forces in the modal sum have always been.
+            c[APPROACH] = [0.0; NDOF];
+            c[RECESS] = [0.0; NDOF];
+            let mut sol = self.contact.step(m, &reduced[..pos.n], &present, &pos.normals, eta_f, w, c);
+            apply(st, c, &sol);
+            let q = IN_PLANE.map(|d| m.dof(d, &st.eta));
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
                 sol.y[d] = pos.normals[d].approach(&q);
             }
             let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
             if closed {
-                sol = self.contact.step(&self.modal, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
-                apply(st, &c, &sol);
+                sol = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
+                apply(st, c, &sol);
             }
             sol
         } else {
-            let sol = self.contact.step(&self.modal, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, &mut c);
-            apply(st, &c, &sol);
+            let sol = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
+            apply(st, c, &sol);
             sol
         };
         st.solution = sol;
