@@ -50,9 +50,17 @@ fn main() {
     let init = t0.elapsed().as_secs_f64();
     // A study's next seed of the same geometry and fault: the seed-independent tables come from
     // the process's build cache.
-    let t0 = Instant::now();
-    let _ = Simulation::new(p.clone().with_seed(p.seed + 1)).unwrap();
-    let init_cached = t0.elapsed().as_secs_f64();
+    // The median of 31 seeds: one build is too short to time alone on a shared machine.
+    let init_cached = median(
+        (1..=31)
+            .map(|k| {
+                let t0 = Instant::now();
+                let _ = Simulation::new(p.clone().with_seed(p.seed + k)).unwrap();
+                t0.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
+    .0;
     let mut sink = 0.0;
     let (mut new, mut old, mut ratios) = (vec![], vec![], vec![]);
     for _ in 0..repeats {
@@ -75,7 +83,7 @@ fn main() {
     let (m, lo, hi) = median(ratios);
     println!("  ratio this / previous default: median {m:.2} (min {lo:.2}, max {hi:.2}) over the pairs");
     println!(
-        "  initialisation (tables, modes, static start) {:.1} ms; another seed of the same gears {:.2} ms",
+        "  initialisation (tables, modes, static start) {:.1} ms; another seed of the same gears {:.2} ms (median of 31)",
         init * 1e3,
         init_cached * 1e3
     );

@@ -58,6 +58,12 @@ fn run(p: Parameters) -> (u64, usize) {
         }
     }
     fold(&mut h, sensor);
+    // What the build derives from the drawn gears: the inspection's classes and the pair's
+    // kinematic error.
+    for pinion in [true, false] {
+        fold(&mut h, sim.inspected_grade(pinion).map_or(-1.0, |c| c as f64));
+    }
+    fold(&mut h, sim.kinematic_error());
     (h, n)
 }
 

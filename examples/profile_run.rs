@@ -7,6 +7,16 @@ fn main() {
     if std::env::var("CORNER").is_ok_and(|v| v == "off") {
         p.corner_contact = false;
     }
+    // BUILDS=n: only build n more seeds of the same gears (the per-seed build, from the build
+    // cache), for its profile.
+    if let Ok(n) = std::env::var("BUILDS") {
+        let n: u64 = n.parse().expect("builds");
+        let _ = Simulation::new(p.clone()).unwrap();
+        for seed in 1..=n {
+            let _ = Simulation::new(p.clone().with_seed(seed)).unwrap();
+        }
+        return;
+    }
     let mut sim = Simulation::new(p).unwrap();
     let mut s = 0.0;
     // SECONDS: simulated time (default 4 s); a short run suits valgrind --tool=callgrind.

@@ -134,7 +134,12 @@ impl ManufacturedGear {
         });
         gear.form_norm = if shape > 0.0 { 1.0 / shape } else { 0.0 };
         // Inspection at level 1 gives the window of the level exactly (homogeneous of degree one).
-        let unit = inspection::inspect(&frame, frame.teeth as usize, |k, u| gear.deviation(k, u), Some(&gear.runout_readings()));
+        let unit = {
+            // Each tooth's deviation with its constants computed once: the inspection samples it
+            // thousands of times.
+            let teeth: Vec<_> = (0..frame.teeth as usize).map(|k| gear.deviation_of(k)).collect();
+            inspection::inspect(&frame, teeth.len(), |k, u| teeth[k](u), Some(&gear.runout_readings()))
+        };
         let (lo, hi) = level_window(&unit, &tol, &below);
         gear.level = match s.level {
             DeviationLevel::Uniform => lo + (hi - lo) * (1.0 - level_draw),
@@ -151,18 +156,27 @@ impl ManufacturedGear {
     /// The profile trace of tooth k at u: its deviation relative to its position at the reference
     /// circle (zero there), m. What a profile measurement records.
     pub fn profile(&self, tooth: usize, u: f64) -> f64 {
+        self.profile_of(tooth)(u)
+    }
+
+    /// `profile` of tooth k as a function of u, with its terms at the reference circle computed
+    /// once: a table samples it at every node.
+    fn profile_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
         let t = &self.teeth[tooth];
         let f = &self.frame;
         let (u0, w) = (f.reference_u, self.form_weights);
-        let shape = |u| {
+        let shape = move |u| {
             let (p2, p3) = legendre(u);
             w[0] * p2 + w[1] * p3
         };
-        let slope = t.slope * (u - u0) / EVALUATION_RANGE;
-        let form = t.form * self.form_norm * (shape(u) - shape(u0));
-        let rough = self.roughness * (spline_at(&t.roughness, &t.curvature, u) - spline_at(&t.roughness, &t.curvature, u0));
-        let ecc = self.eccentric(tooth, u) - self.eccentric(tooth, u0);
-        self.level * (slope + form + rough + ecc)
+        let (shape0, rough0, ecc0) = (shape(u0), spline_at(&t.roughness, &t.curvature, u0), self.eccentric(tooth, u0));
+        move |u| {
+            let slope = t.slope * (u - u0) / EVALUATION_RANGE;
+            let form = t.form * self.form_norm * (shape(u) - shape0);
+            let rough = self.roughness * (spline_at(&t.roughness, &t.curvature, u) - rough0);
+            let ecc = self.eccentric(tooth, u) - ecc0;
+            self.level * (slope + form + rough + ecc)
+        }
     }
 
     /// Cumulative pitch deviation of tooth k: its flank's position at the reference circle,
@@ -174,7 +188,15 @@ impl ManufacturedGear {
 
     /// Deviation along the line of action: the profile trace plus the position, m.
     pub fn deviation(&self, tooth: usize, u: f64) -> f64 {
-        self.profile(tooth, u) + maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth)
+        self.deviation_of(tooth)(u)
+    }
+
+    /// `deviation` of tooth k as a function of u, its position computed once (the mesh's table
+    /// of the tooth samples it).
+    pub fn deviation_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
+        let profile = self.profile_of(tooth);
+        let position = maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth);
+        move |u| profile(u) + position
     }
 
     /// Radial position of a ball probe in each gap (gap k between teeth k and k+1), m: the
@@ -198,7 +220,8 @@ impl ManufacturedGear {
 
     /// The gear's inspection, as a measuring machine and a runout tester report it.
     pub fn inspection(&self) -> GearInspection {
-        inspection::inspect(&self.frame, self.teeth.len(), |k, u| self.deviation(k, u), Some(&self.runout_readings()))
+        let teeth: Vec<_> = (0..self.teeth.len()).map(|k| self.deviation_of(k)).collect();
+        inspection::inspect(&self.frame, teeth.len(), |k, u| teeth[k](u), Some(&self.runout_readings()))
     }
 }
 

@@ -106,6 +106,16 @@ impl GearFlanks {
         }
     }
 
+    /// `deviation` of tooth k as a function of u: for sampling a tooth many times, with what does
+    /// not depend on u computed once where the model allows it.
+    pub fn deviation_of(&self, tooth: usize) -> Box<dyn Fn(f64) -> f64 + '_> {
+        match self {
+            GearFlanks::Paper(t) => Box::new(move |u| t[tooth].deviation(u)),
+            GearFlanks::AsManufactured(g) => Box::new(g.deviation_of(tooth)),
+            GearFlanks::Measured(g) => Box::new(move |u| g.deviation(tooth, u)),
+        }
+    }
+
     /// A ball probe's radial reading in each gap (None where runout is not known: the paper's
     /// model has none, a gear file may have none).
     pub fn runout_readings(&self) -> Option<Vec<f64>> {

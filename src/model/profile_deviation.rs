@@ -241,7 +241,8 @@ impl ProfileDeviations {
         // With the deviations off the mesh sees ideal involutes, and so does the inspection.
         let on = self.enabled;
         let runout = flanks.runout_readings().map(|r| if on { r } else { vec![0.0; r.len()] });
-        inspection::inspect(frame, flanks.teeth(), |k, u| if on { flanks.deviation(k, u) } else { 0.0 }, runout.as_deref())
+        let teeth: Vec<_> = (0..flanks.teeth()).map(|k| flanks.deviation_of(k)).collect();
+        inspection::inspect(frame, teeth.len(), |k, u| if on { teeth[k](u) } else { 0.0 }, runout.as_deref())
     }
 
     /// The unloaded transmission error of the pair over its hunting cycle, m along the line of
@@ -295,7 +296,7 @@ fn gcd(a: i64, b: i64) -> i64 {
 fn tables(flanks: &GearFlanks, n: usize) -> Vec<UniformTable> {
     match flanks {
         GearFlanks::Paper(teeth) => teeth.iter().map(|t| UniformTable::from_fn(0.0, 1.0, n, |u| t.deviation(u))).collect(),
-        GearFlanks::AsManufactured(g) => (0..g.teeth.len()).map(|k| UniformTable::from_fn(0.0, 1.0, n, |u| g.deviation(k, u))).collect(),
+        GearFlanks::AsManufactured(g) => (0..g.teeth.len()).map(|k| UniformTable::from_fn(0.0, 1.0, n, g.deviation_of(k))).collect(),
         GearFlanks::Measured(g) => (0..g.teeth.len())
             .map(|k| match g.uniform_values(k) {
                 // Through from_fn, node by node, so the grid's spacing is computed as a drawn

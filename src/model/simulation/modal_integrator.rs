@@ -248,7 +248,9 @@ impl ModalIntegrator {
     /// The end of a step: the free response plus the response to the departure forces `p` on
     /// the `present` normals (participations `c`); the modal mesh force is the forces' sum.
     // Always: called up to twice per step from one place, where the free response is at hand.
+    // The three outputs are the state's own arrays, written in place.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn end_of_step(
         &self,
         free: &FreeResponse,
@@ -262,11 +264,9 @@ impl ModalIntegrator {
         // The present normals after the line of action, which is always present.
         let mut dirs = [0usize; MAX_DIRS - 1];
         let mut nd = 0;
-        for d in 1..MAX_DIRS {
-            if present[d] {
-                dirs[nd] = d;
-                nd += 1;
-            }
+        for (d, _) in present.iter().enumerate().skip(1).filter(|(_, &p)| p) {
+            dirs[nd] = d;
+            nd += 1;
         }
         let dirs = &dirs[..nd];
         let w = &free.weights;
