@@ -4,6 +4,7 @@
 //! 2.5e-6 s, the method of 0.1.0), in alternating repeats, so the ratio is fair on a noisy machine.
 //! Run: cargo run --release --example benchmark [-- SOLVER_STEP [SOLVER_ORDER]]
 //! (with a step, that configuration is measured against the previous default instead).
+use geardyn::model::simulation::BuildCache;
 use geardyn::model::{Inputs, Parameters, Simulation};
 use std::time::Instant;
 
@@ -45,17 +46,18 @@ fn main() {
     previous.solver_step = 2.5e-6;
     previous.solver_order = 2;
     let (sim_time, repeats) = (1.0, 5);
+    // A study's first build of its gears fills the cache; each next seed takes the
+    // seed-independent tables from it (as the FMU does for its process).
+    let cache = BuildCache::new();
     let t0 = Instant::now();
-    let _ = Simulation::new(p.clone()).unwrap();
+    let _ = Simulation::with_cache(p.clone(), Inputs::default(), &cache).unwrap();
     let init = t0.elapsed().as_secs_f64();
-    // A study's next seed of the same geometry and fault: the seed-independent tables come from
-    // the process's build cache.
     // The median of 31 seeds: one build is too short to time alone on a shared machine.
     let init_cached = median(
         (1..=31)
             .map(|k| {
                 let t0 = Instant::now();
-                let _ = Simulation::new(p.clone().with_seed(p.seed + k)).unwrap();
+                let _ = Simulation::with_cache(p.clone().with_seed(p.seed + k), Inputs::default(), &cache).unwrap();
                 t0.elapsed().as_secs_f64()
             })
             .collect(),

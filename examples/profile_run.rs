@@ -1,5 +1,6 @@
 //! A long run for profiling: cargo build --profile profiling --example profile_run, then
 //! perf record ./target/profiling/examples/profile_run (the release profile is stripped).
+use geardyn::model::simulation::BuildCache;
 use geardyn::model::{Inputs, Parameters, Simulation};
 fn main() {
     let mut p = Parameters::set_a().with_fault(3e-3);
@@ -11,9 +12,10 @@ fn main() {
     // cache), for its profile.
     if let Ok(n) = std::env::var("BUILDS") {
         let n: u64 = n.parse().expect("builds");
-        let _ = Simulation::new(p.clone()).unwrap();
+        let cache = BuildCache::new();
+        let _ = Simulation::with_cache(p.clone(), Inputs::default(), &cache).unwrap();
         for seed in 1..=n {
-            let _ = Simulation::new(p.clone().with_seed(seed)).unwrap();
+            let _ = Simulation::with_cache(p.clone().with_seed(seed), Inputs::default(), &cache).unwrap();
         }
         return;
     }

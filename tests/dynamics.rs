@@ -239,3 +239,32 @@ fn the_fault_changes_the_response_once_per_gear_revolution() {
     }
     assert!(run_max(0.0).is_empty());
 }
+
+/// A build from a cache is the build without it, bit for bit, and the cache tells gears apart:
+/// a second seed of the same gears takes their tables, another fault or another law gets its own.
+#[test]
+fn a_build_from_the_cache_steps_as_a_fresh_build() {
+    use geardyn::model::simulation::BuildCache;
+    let cache = BuildCache::new();
+    let a = Parameters::set_a().with_fault(3e-3);
+    let mut linear = a.clone().with_fault(1e-3);
+    linear.contact_model = ContactModel::Linear;
+    // The order matters: each later case finds the earlier ones' tables in the cache.
+    for p in [a.clone(), a.clone().with_seed(4), a.clone().with_fault(1e-3).with_seed(4), linear, Parameters::set_b().with_seed(4)] {
+        let mut fresh = Simulation::new(p.clone()).unwrap();
+        let mut cached = Simulation::with_cache(p.clone(), Inputs::default(), &cache).unwrap();
+        for _ in 0..500 {
+            fresh.advance(4e-5, Inputs::default()).unwrap();
+            cached.advance(4e-5, Inputs::default()).unwrap();
+        }
+        let (f, c) = (fresh.outputs(), cached.outputs());
+        assert!(
+            f.mesh_force.to_bits() == c.mesh_force.to_bits()
+                && f.vibration_acceleration[1].to_bits() == c.vibration_acceleration[1].to_bits(),
+            "seed {}, d = {}: {f:?} from a fresh build, {c:?} from the cache",
+            p.seed,
+            p.fault_diameter
+        );
+        assert_eq!(f, c);
+    }
+}

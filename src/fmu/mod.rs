@@ -6,6 +6,7 @@ pub mod variables;
 use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::{indicators, Indicators, IntegratingSensor, OnlineSynchronousAverage, Sample};
+use crate::model::simulation::BuildCache;
 use crate::model::{Inputs, ParameterError, Parameters, Simulation, State};
 use fmi_layer::global::Global;
 use fmi_layer::{CoSimulation, ModelError, ModelInfo, Value, Values, VariableTable};
@@ -80,6 +81,9 @@ struct Indices {
 
 static TABLE: Global<VariableTable> = Global::new();
 static INDICES: Global<Indices> = Global::new();
+/// The process's seed-independent tables: an importer that instantiates the FMU for seed after
+/// seed of the same gears (a Monte Carlo study) builds them once. Freed at unload.
+static BUILD_CACHE: BuildCache = BuildCache::new();
 
 fn indices() -> &'static Indices {
     INDICES.get_or_init(|| {
@@ -215,7 +219,7 @@ impl CoSimulation for GearDynFmu {
                 reason: "the synchronous average must resolve the mesh harmonic".into(),
             });
         }
-        let sim = Simulation::with_inputs(params, inputs_from(values)).map_err(model_error)?;
+        let sim = Simulation::with_cache(params, inputs_from(values), &BUILD_CACHE).map_err(model_error)?;
         let sa = OnlineSynchronousAverage::new(values.integer(ix.sa_points) as usize, values.real(ix.sa_settle));
         let rate = values.real(ix.sensor_rate);
         if rate > 0.0 && rate < 1.0 {
@@ -275,7 +279,7 @@ impl CoSimulation for GearDynFmu {
             INDICES.free();
             TABLE.free();
         }
-        crate::model::simulation::clear_build_cache();
+        BUILD_CACHE.clear();
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<(), ModelError> {

@@ -1,10 +1,13 @@
-//! The seed-independent parts of a build, kept per process: geometry, fault tables, mesh
-//! stiffness, modes and corner tables depend on the geometry, the fault and the contact law,
-//! never on the seed, and they are nearly all of a build's cost (83 ms for set A with a 3 mm
-//! fault, 12 ms of it without). A Monte Carlo study builds them again for every seed; from the
-//! cache a build costs its seed's profile deviations and the static start. Simulations share the
-//! cached tables (Arc), which never change after they are built, so the trajectory is the same
-//! bit for bit whether they came from the cache or not.
+//! The seed-independent parts of a build, which a caller that builds many simulations keeps:
+//! geometry, fault tables, mesh stiffness, modes and corner tables depend on the geometry, the
+//! fault and the contact law, never on the seed, and they are nearly all of a build's cost (83 ms
+//! for set A with a 3 mm fault, 12 ms of it without). A Monte Carlo study builds them again for
+//! every seed; from a cache a build costs its seed's profile deviations and the static start.
+//! Simulations share the cached tables (Arc), which never change after they are built, so the
+//! trajectory is the same bit for bit whether they came from a cache or not.
+//!
+//! The cache is a value its owner holds (`Simulation::with_cache`): the physics keeps no global
+//! state. The FMU holds one for its process and frees it when its library is unloaded.
 
 use std::sync::{Arc, Mutex};
 
@@ -26,11 +29,8 @@ pub(super) struct Shared {
     pub(super) corner: Option<Arc<CornerContact>>,
 }
 
-/// Keyed by the parameters with the seed left out; a few entries, the oldest dropped first.
-static CACHE: Mutex<Vec<(Parameters, Shared)>> = Mutex::new(Vec::new());
-const ENTRIES: usize = 8;
-
-fn build(params: &Parameters) -> Result<Shared, ParameterError> {
+/// The seed-independent parts, built.
+pub(super) fn build(params: &Parameters) -> Result<Shared, ParameterError> {
     let geo = Geometry::new(params)?;
     let fault = ToothFault::new(params, &geo)?;
     let stiffness = MeshStiffness::new(params, &geo);
@@ -48,24 +48,44 @@ fn build(params: &Parameters) -> Result<Shared, ParameterError> {
     })
 }
 
-/// The seed-independent parts for `params`, from the cache or built (and cached).
-pub(super) fn shared(params: &Parameters) -> Result<Shared, ParameterError> {
-    let key = Parameters { seed: 0, ..params.clone() };
-    let lock = || CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, s)) = lock().iter().find(|(k, _)| *k == key) {
-        return Ok(s.clone());
-    }
-    let s = build(params)?;
-    let mut cache = lock();
-    if cache.len() >= ENTRIES {
-        cache.remove(0);
-    }
-    cache.push((key, s.clone()));
-    Ok(s)
+/// Tables keyed by the parameters with the seed left out; a few entries, the oldest dropped first.
+/// Shared between threads (a lock around the lookup; a build runs outside it).
+pub struct BuildCache {
+    entries: Mutex<Vec<(Parameters, Shared)>>,
 }
 
-/// Empty the cache and free its tables and its own buffer (the FMU calls it when its library is
-/// unloaded: `clear` alone kept the buffer, which leaked at every dlclose).
-pub fn clear_build_cache() {
-    drop(std::mem::take(&mut *CACHE.lock().unwrap_or_else(|e| e.into_inner())));
+const ENTRIES: usize = 8;
+
+impl Default for BuildCache {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl BuildCache {
+    pub const fn new() -> Self {
+        BuildCache { entries: Mutex::new(Vec::new()) }
+    }
+
+    /// The seed-independent parts for `params`, from the cache or built (and cached).
+    pub(super) fn shared(&self, params: &Parameters) -> Result<Shared, ParameterError> {
+        let key = Parameters { seed: 0, ..params.clone() };
+        let lock = || self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, s)) = lock().iter().find(|(k, _)| *k == key) {
+            return Ok(s.clone());
+        }
+        let s = build(params)?;
+        let mut cache = lock();
+        if cache.len() >= ENTRIES {
+            cache.remove(0);
+        }
+        cache.push((key, s.clone()));
+        Ok(s)
+    }
+
+    /// Empty the cache and free its tables and its own buffer (`clear` alone keeps the buffer,
+    /// which an FMU unloaded by dlclose would leak).
+    pub fn clear(&self) {
+        drop(std::mem::take(&mut *self.entries.lock().unwrap_or_else(|e| e.into_inner())));
+    }
 }

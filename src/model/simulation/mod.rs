@@ -29,7 +29,7 @@ mod outputs;
 mod reports;
 mod step;
 
-pub use build_cache::clear_build_cache;
+pub use build_cache::BuildCache;
 use contact_solve::ContactSolve;
 use mesh::{Mesh, MeshPosition};
 use modal_integrator::{ModalIntegrator, Participations, StepCache};
@@ -192,13 +192,28 @@ impl Simulation {
 
     /// Build at static equilibrium for the given start inputs.
     pub fn with_inputs(params: Parameters, inputs: Inputs) -> Result<Self, ParameterError> {
+        Self::build(params, inputs, None)
+    }
+
+    /// `with_inputs`, taking the seed-independent tables from `cache` (or building them into it):
+    /// for many seeds of the same gears, each build then costs its own profile deviations and
+    /// static start. The same trajectory, bit for bit, as without the cache.
+    pub fn with_cache(params: Parameters, inputs: Inputs, cache: &BuildCache) -> Result<Self, ParameterError> {
+        Self::build(params, inputs, Some(cache))
+    }
+
+    fn build(params: Parameters, inputs: Inputs, cache: Option<&BuildCache>) -> Result<Self, ParameterError> {
         check_ranges(&params)?;
         for (name, v) in [("motor.speed", inputs.motor_speed), ("brake.torque", inputs.brake_torque)] {
             if !v.is_finite() {
                 return Err(ParameterError::new(name, v, "a finite number", ""));
             }
         }
-        let build_cache::Shared { geo, fault, stiffness, system, corner } = build_cache::shared(&params)?;
+        let shared = match cache {
+            Some(c) => c.shared(&params)?,
+            None => build_cache::build(&params)?,
+        };
+        let build_cache::Shared { geo, fault, stiffness, system, corner } = shared;
         let profiles = ProfileDeviations::with_geometry(&params, &geo)?;
         let ratio = params.pinion.teeth as f64 / params.gear.teeth as f64;
         let law = ContactLaw { model: params.contact_model, clearance: 2.0 * params.half_backlash };
