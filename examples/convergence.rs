@@ -17,7 +17,11 @@
 //! ROUGHNESS=n (roughness_points, default 50: fewer points, a slower roughness forcing).
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
+use geardyn::model::simulation::BuildCache;
 use geardyn::model::{internal_steps, ContactModel, Inputs, Parameters, Simulation};
+
+/// The seeds of the same gears share their seed-independent tables.
+static CACHE: BuildCache = BuildCache::new();
 
 /// The sampling interval: every run advances by it.
 const SAMPLE: f64 = 4e-5;
@@ -27,7 +31,7 @@ type Moments = (f64, f64);
 
 /// SA RMS and kurtosis of one run, sampled at 25 kHz whatever the solver step.
 pub fn sa_moments(p: Parameters) -> (f64, f64) {
-    let mut sim = Simulation::new(p).unwrap();
+    let mut sim = Simulation::with_cache(p, Inputs::default(), &CACHE).unwrap();
     let (settle, revs) = (0.3, sim.parameters().pinion.teeth as f64 + 1.0);
     let ratio = sim.parameters().pinion.teeth as f64 / sim.parameters().gear.teeth as f64;
     let t_end = settle + revs * 2.0 * std::f64::consts::PI / (Inputs::default().motor_speed * ratio);

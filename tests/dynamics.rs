@@ -249,10 +249,19 @@ fn a_build_from_the_cache_steps_as_a_fresh_build() {
     let a = Parameters::set_a().with_fault(3e-3);
     let mut linear = a.clone().with_fault(1e-3);
     linear.contact_model = ContactModel::Linear;
-    // The order matters: each later case finds the earlier ones' tables in the cache.
-    for p in [a.clone(), a.clone().with_seed(4), a.clone().with_fault(1e-3).with_seed(4), linear, Parameters::set_b().with_seed(4)] {
+    let first = Simulation::with_cache(a.clone(), Inputs::default(), &cache).unwrap();
+    // Another seed of the first gears takes their tables from the cache (the same geometry, not
+    // a copy); the others are other gears, with tables of their own.
+    for (p, hit) in [
+        (a.clone().with_seed(4), true),
+        (a.clone().with_fault(1e-3).with_seed(4), false),
+        (linear, false),
+        (Parameters::set_b().with_seed(4), false),
+    ] {
         let mut fresh = Simulation::new(p.clone()).unwrap();
         let mut cached = Simulation::with_cache(p.clone(), Inputs::default(), &cache).unwrap();
+        assert_eq!(std::ptr::eq(first.geometry(), cached.geometry()), hit, "seed {}, d = {}: cache hit {}", p.seed, p.fault_diameter, !hit);
+        assert!(!std::ptr::eq(fresh.geometry(), cached.geometry()));
         for _ in 0..500 {
             fresh.advance(4e-5, Inputs::default()).unwrap();
             cached.advance(4e-5, Inputs::default()).unwrap();

@@ -127,7 +127,9 @@ fn the_library_refuses_what_the_table_refuses_by_name() {
     // library forgot to check fails here.
     let mut checked = 0;
     for p in variables::parameters() {
-        for outside in [p.min - p.min.abs().max(1.0) * 1e-6, p.max + p.max.abs().max(1.0) * 1e-6] {
+        // The next number below the minimum and above the maximum: an open bound at the same
+        // number, or a stand-in, would accept it.
+        for outside in [p.min.next_down(), p.max.next_up()] {
             let mut q = Parameters::set_a();
             match &p.kind {
                 variables::ParamKind::Real(_, set) => set(&mut q, outside),

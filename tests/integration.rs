@@ -4,17 +4,21 @@
 use geardyn::diagnostics::ensemble::{map_parallel, mean_std};
 use geardyn::diagnostics::{kurtosis, rms, synchronous_average};
 use geardyn::maths;
+use geardyn::model::simulation::BuildCache;
 use geardyn::model::system::*;
 use geardyn::model::{internal_steps, Inputs, Parameters, Simulation};
 use ode_solvers::dop_shared::OutputType;
 use ode_solvers::{Dop853, SVector, System as OdeSystem};
 use std::f64::consts::PI;
 
+/// The ensembles' seeds of the same gears share their seed-independent tables.
+static CACHE: BuildCache = BuildCache::new();
+
 /// SA of vibration.acceleration_y over the gear revolution (docs/model.md §9): settle 0.3 s, then
 /// z_p whole gear revolutions, read at 25 kHz whatever the solver step. Returns (RMS, kurtosis).
 fn sa_moments(p: Parameters) -> (f64, f64) {
     let (zp, zg) = (p.pinion.teeth as f64, p.gear.teeth as f64);
-    let mut sim = Simulation::new(p).unwrap();
+    let mut sim = Simulation::with_cache(p, Inputs::default(), &CACHE).unwrap();
     let dt = 4e-5;
     let t_end = 0.3 + (zp + 1.0) * 2.0 * PI / (Inputs::default().motor_speed * zp / zg);
     let (mut ang, mut acc) = (vec![], vec![]);

@@ -73,9 +73,9 @@ def enumeration(fmu, name):
 
 def contact_laws(fmu=FMU):
     """The study's contact laws, {name: start values}, built from the FMU's ContactModel
-    enumeration: each law of the table, and the FMU's default law (its start value, with corner
-    contact, docs/model.md §5.1) once more without corner contact, as "<name>-no-corner". No law
-    is named here: a new law of the table joins the study as it is."""
+    enumeration: each law of the table, and the FMU's default law (its start value), when it
+    starts with corner contact on (docs/model.md §5.1), once more without it, as
+    "<name>-no-corner". A new law of the table joins the study as it is."""
     from fmpy import read_model_description
 
     starts = {v.name: v.start for v in read_model_description(str(fmu)).modelVariables}

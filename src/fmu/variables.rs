@@ -4,8 +4,8 @@
 
 use crate::diagnostics::{Indicators, Sample};
 use crate::model::parameters::{
-    enum_from_value, enum_value, range, ParameterError, Range, CONTACT_MODELS, CONTACT_MODEL_ITEMS, DEVIATION_LEVELS,
-    DEVIATION_LEVEL_ITEMS, PROFILE_MODELS, PROFILE_MODEL_ITEMS,
+    enum_from_value, enum_value, range_of, ParameterError, CONTACT_MODELS, CONTACT_MODEL_ITEMS, DEVIATION_LEVELS, DEVIATION_LEVEL_ITEMS,
+    PROFILE_MODELS, PROFILE_MODEL_ITEMS,
 };
 use crate::model::simulation::Outputs;
 use crate::model::{Inputs, Parameters, Simulation};
@@ -64,11 +64,6 @@ pub const SA_POINTS: (&str, u32, i32) = ("sa.points_per_revolution", 91, 1024);
 /// The sensor's sample rate (docs/model.md §9): the paper's 25 kHz.
 pub const SENSOR_RATE: (&str, u32, f64) = ("sensor.sample_rate", 92, 25_000.0);
 
-/// A parameter's range, from the physics' one table of them (`parameters::range`).
-fn physics_range(name: &str) -> Range {
-    range(name).unwrap_or_else(|| panic!("{name} has a range in parameters::range"))
-}
-
 macro_rules! real {
     ($name:expr, $vr:expr, $unit:expr, $disp:expr, $desc:expr, |$p:ident| $field:expr) => {
         Param {
@@ -77,8 +72,8 @@ macro_rules! real {
             kind: ParamKind::Real(|$p: &Parameters| $field, |$p: &mut Parameters, v: f64| $field = v),
             unit: $unit,
             display: $disp,
-            min: physics_range($name).min,
-            max: physics_range($name).max,
+            min: range_of($name).min,
+            max: range_of($name).max,
             description: $desc,
         }
     };
@@ -92,8 +87,8 @@ macro_rules! int {
             kind: ParamKind::Integer(|$p: &Parameters| $field as i32, |$p: &mut Parameters, v: i32| $field = v as $ty),
             unit: None,
             display: None,
-            min: physics_range($name).min,
-            max: physics_range($name).max,
+            min: range_of($name).min,
+            max: range_of($name).max,
             description: $desc,
         }
     };

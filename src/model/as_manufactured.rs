@@ -161,7 +161,7 @@ impl ManufacturedGear {
 
     /// `profile` of tooth k as a function of u, with its terms at the reference circle computed
     /// once: a table samples it at every node.
-    fn profile_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
+    pub fn profile_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
         let t = &self.teeth[tooth];
         let f = &self.frame;
         let (u0, w) = (f.reference_u, self.form_weights);

@@ -232,7 +232,7 @@ pub fn write_gear_file(flanks: &GearFlanks, frame: &FlankFrame, points: usize, c
     for k in 0..z {
         // The same grid as the mesh's tables (UniformTable::from_fn): 0 + dx i.
         let (profile, pitch): (Box<dyn Fn(f64) -> f64>, f64) = match flanks {
-            GearFlanks::AsManufactured(g) => (Box::new(move |u| g.profile(k, u)), g.cumulative_pitch(k)),
+            GearFlanks::AsManufactured(g) => (Box::new(g.profile_of(k)), g.cumulative_pitch(k)),
             GearFlanks::Measured(g) => (Box::new(move |u| g.profile(k, u)), g.teeth[k].cumulative_pitch),
             // The paper's teeth sit at their ideal positions: the whole deviation is the trace.
             GearFlanks::Paper(t) => (Box::new(move |u| t[k].deviation(u)), 0.0),

@@ -372,9 +372,15 @@ pub fn range(name: &str) -> Option<Range> {
     }
 }
 
+/// The range of a parameter that has one: a name without is a programming error, which the
+/// tests meet first (every check and every row of the FMU's table asks).
+pub fn range_of(name: &str) -> Range {
+    range(name).unwrap_or_else(|| panic!("{name} has a range in parameters::range"))
+}
+
 /// `v` inside the range of the parameter `name` (`range`).
 fn check(name: &str, v: f64) -> Result<(), ParameterError> {
-    let Range { min, max } = range(name).unwrap_or_else(|| panic!("{name} has a range in parameters::range"));
+    let Range { min, max } = range_of(name);
     if v.is_finite() && v >= min && v <= max {
         Ok(())
     } else {
@@ -426,15 +432,16 @@ pub fn check_ranges(p: &Parameters) -> Result<(), ParameterError> {
     check("fault.depth_ratio", p.fault_depth_ratio)?;
     check("fault.diameter", p.fault_diameter)?;
     check("fault.center_offset", p.fault_center_offset)?;
-    check("fault.tooth", p.fault_tooth as f64)?;
+    // The gear's own last tooth first: the tighter bound, and the message that helps.
     if p.fault_tooth >= p.gear.teeth {
         return Err(ParameterError::new(
             "fault.tooth",
             p.fault_tooth as f64,
-            format!("[0, {}] (gear.teeth - 1)", p.gear.teeth as i64 - 1),
-            "",
+            format!("[0, {}]", p.gear.teeth as i64 - 1),
+            "at most gear.teeth - 1",
         ));
     }
+    check("fault.tooth", p.fault_tooth as f64)?;
     check("solver.step", p.solver_step)?;
     check("solver.order", p.solver_order as f64)?;
     Ok(())

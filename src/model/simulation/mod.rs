@@ -382,7 +382,13 @@ impl Simulation {
     }
 
     /// Restore a snapshot taken from this simulation (same parameters).
-    pub fn set_state(&mut self, s: State) {
+    pub fn set_state(&mut self, mut s: State) {
+        // Beyond the active modes a state holds zeros (`check_state`), which the step relies on
+        // (it writes the active modes only): a snapshot from this simulation has them already.
+        let na = self.modal.na;
+        for x in [&mut s.eta, &mut s.eta_dot, &mut s.mesh_modal, &mut s.mesh_modal_prev] {
+            x[na..].fill(0.0);
+        }
         *self.pos = self.mesh.at(s.mesh_index, s.mesh_travel);
         *self.state = s;
     }

@@ -245,6 +245,16 @@ impl ModalIntegrator {
         out
     }
 
+    /// The modal mesh force of departure forces `p` on every normal (participations `c`; a
+    /// normal that is absent has zero participation and force).
+    pub(super) fn modal_force(&self, c: &Participations, p: &[f64; MAX_DIRS]) -> [f64; NDOF] {
+        let mut fm = [0.0; NDOF];
+        for (a, f) in fm.iter_mut().enumerate().take(self.na) {
+            *f = (0..MAX_DIRS).map(|d| c[d][a] * p[d]).sum();
+        }
+        fm
+    }
+
     /// The end of a step: the free response plus the response to the departure forces `p` on
     /// the `present` normals (participations `c`); the modal mesh force is the forces' sum.
     // Always: called up to twice per step from one place, where the free response is at hand.
@@ -264,7 +274,7 @@ impl ModalIntegrator {
         // The present normals after the line of action, which is always present.
         let mut dirs = [0usize; MAX_DIRS - 1];
         let mut nd = 0;
-        for (d, _) in present.iter().enumerate().skip(1).filter(|(_, &p)| p) {
+        for (d, _) in present.iter().enumerate().skip(1).filter(|(_, &on)| on) {
             dirs[nd] = d;
             nd += 1;
         }

@@ -47,9 +47,10 @@ impl Simulation {
         let c = m.participations(&pos.present, &pos.normals);
         let tb = self.state.inputs.brake_torque;
         let sol = self.contact.static_start(m, &pos, &c, &w2, tb);
+        let fm = m.modal_force(&c, &sol.p);
         let st = &mut self.state;
         for a in 0..na {
-            let fm: f64 = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
+            let fm = fm[a];
             st.mesh_modal[a] = fm;
             st.eta[a] = (m.b_brake[a] * tb + fm) / w2[a];
             st.eta_dot[a] = 0.0;
@@ -189,10 +190,9 @@ impl Simulation {
             y[d] = (0..na).map(|a| c[d][a] * st.eta[a]).sum();
         }
         let sol = self.contact.at_approaches(&pos, y);
+        let fm = self.modal.modal_force(&c, &sol.p);
         let st = &mut self.state;
-        for (a, m) in st.mesh_modal.iter_mut().enumerate().take(na) {
-            *m = (0..MAX_DIRS).map(|d| c[d][a] * sol.p[d]).sum();
-        }
+        st.mesh_modal[..na].copy_from_slice(&fm[..na]);
         st.solution = sol;
         st.fault_angle = pos.fault_angle;
         st.fault_error = pos.fault_error;
