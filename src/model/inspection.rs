@@ -201,8 +201,19 @@ pub fn inspect(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) 
     let per_pitch = COMPOSITE_POINTS;
     let composite_tooth = (0..trace.len())
         .map(|i| {
-            let w: Vec<f64> = (0..=per_pitch).map(|j| trace[(i + j) % trace.len()]).collect();
-            range(&w)
+            // The window of per_pitch + 1 points from i, wrapping round the gear, in one pass
+            // over two slices: the maximum and the minimum do not depend on the order they are
+            // taken in (f64::max and min are exact and pass over NaN), so this is the range of
+            // the window as collected.
+            let n = trace.len();
+            let end = i + per_pitch + 1;
+            let (head, wrap) = (&trace[i..end.min(n)], &trace[..end.saturating_sub(n)]);
+            let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+            for &v in head.iter().chain(wrap) {
+                hi = hi.max(v);
+                lo = lo.min(v);
+            }
+            hi - lo
         })
         .fold(0.0, f64::max);
     GearInspection {
