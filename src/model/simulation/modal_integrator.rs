@@ -100,6 +100,8 @@ pub(super) struct ModalIntegrator {
     pub(super) b_speed: [f64; NDOF],
     /// Row d: DOF d's share of each active mode (the mode shapes, transposed).
     rows: [[f64; NDOF]; NDOF],
+    /// Row a: active mode a's shape over the DOFs (`rows` transposed), for all DOFs at once.
+    shapes: [[f64; NDOF]; NDOF],
     zeta: f64,
 }
 
@@ -127,6 +129,7 @@ impl ModalIntegrator {
                     + ratio * (system.mass[GEAR_ROT] * phi[(GEAR_ROT, i)] + system.mass[BRAKE_ROT] * phi[(BRAKE_ROT, i)])
             }),
             rows: std::array::from_fn(|d| col(&|i| phi[(d, i)])),
+            shapes: std::array::from_fn(|a| if a < modes.len() { std::array::from_fn(|d| phi[(d, modes[a])]) } else { [0.0; NDOF] }),
             zeta: system.damping_ratio,
         }
     }
@@ -143,6 +146,19 @@ impl ModalIntegrator {
     }
 
     #[inline]
+    /// Every DOF's physical value from modal ones: `dof` for each d, in one pass over the modes.
+    /// Each DOF's sum runs over the modes in the same order from the same start (-0.0, where
+    /// an iterator's `sum` starts), so each is `dof`'s value to the bit.
+    pub(super) fn physical(&self, modal: &[f64; NDOF]) -> [f64; NDOF] {
+        let mut x = [-0.0; NDOF];
+        for (shape, &m) in self.shapes[..self.na].iter().zip(modal) {
+            for (x, s) in x.iter_mut().zip(shape) {
+                *x += s * m;
+            }
+        }
+        x
+    }
+
     /// Participation of each active mode in a contact normal: the normal's approach
     /// (`Normal::approach`) of the mode's in-plane shape.
     pub(super) fn participation(&self, nrm: &Normal, out: &mut [f64; NDOF]) {

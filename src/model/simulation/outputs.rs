@@ -46,9 +46,9 @@ impl Simulation {
     pub fn outputs(&self) -> Outputs {
         let st = &self.state;
         let acc = self.modal_acceleration();
-        let q = |d| self.modal.dof(d, &st.eta);
-        let v = |d| self.modal.dof(d, &st.eta_dot);
-        let a = |d| self.modal.dof(d, &acc);
+        // Every DOF at once: the values `dof` gives, for less than the cost of the ones read.
+        let (q, v, a) = (self.modal.physical(&st.eta), self.modal.physical(&st.eta_dot), self.modal.physical(&acc));
+        let (q, v, a) = (|d: usize| q[d], |d: usize| v[d], |d: usize| a[d]);
         let p = &self.params;
         let pin_acc = [a(PINION_X), a(PINION_Y), a(PINION_Z)];
         let gear_acc = [a(GEAR_X), a(GEAR_Y), a(GEAR_Z)];
