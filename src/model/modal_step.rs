@@ -71,14 +71,89 @@ fn times_oscillator(p: &[[f64; 2]; 2], [a10, a11]: [f64; 2]) -> [[f64; 2]; 2] {
     [[p[0][1] * a10, p[0][0] + p[0][1] * a11], [p[1][1] * a10, p[1][0] + p[1][1] * a11]]
 }
 
+/// Terms of the power series of the step (`StepCoefficients::series`) and of the parabola's
+/// response (`StepCoefficients::quadratic`): twelve reach rounding for omega h < 0.01, sixteen for
+/// omega h < 0.1.
+const SERIES_TERMS: usize = 12;
+const QUADRATIC_TERMS: usize = 16;
+
+/// One mode's powers A^k of its oscillator matrix A = [[0, 1], [-omega^2, -2 zeta omega]],
+/// k < 16: what the power series need of the mode. They do not depend on the step, so a mode
+/// computes them once; by the series' own recurrence, so they are the same bits.
+#[derive(Clone, Copy, Debug)]
+pub struct OscillatorPowers {
+    powers: [[[f64; 2]; 2]; QUADRATIC_TERMS],
+}
+
+impl OscillatorPowers {
+    pub fn new(omega: f64, zeta: f64) -> Self {
+        let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
+        let mut p = [[1.0, 0.0], [0.0, 1.0]];
+        let mut powers = [[[0.0; 2]; 2]; QUADRATIC_TERMS];
+        for power in powers.iter_mut() {
+            *power = p;
+            p = times_oscillator(&p, a[1]);
+        }
+        OscillatorPowers { powers }
+    }
+}
+
+/// A step length's weights in the power series, the same for every mode: h^k / k! (`hk`), and
+/// the force responses' h^(k+1) / (k+1)! and h^(k+1) / (k+2)! (`c1`, `c2`), and the parabola's
+/// h^(k+1) (2 / (k+3) - 1) / (k+2)! (`quad`).
+#[derive(Clone, Copy, Debug)]
+pub struct SeriesWeights {
+    hk: [f64; SERIES_TERMS],
+    c1: [f64; SERIES_TERMS],
+    c2: [f64; SERIES_TERMS],
+    quad: [f64; QUADRATIC_TERMS],
+}
+
+impl SeriesWeights {
+    pub fn new(h: f64) -> Self {
+        let mut w =
+            SeriesWeights { hk: [0.0; SERIES_TERMS], c1: [0.0; SERIES_TERMS], c2: [0.0; SERIES_TERMS], quad: [0.0; QUADRATIC_TERMS] };
+        let mut hk = 1.0; // h^k / k!
+        for k in 0..SERIES_TERMS {
+            (w.hk[k], w.c1[k], w.c2[k]) = (hk, hk * h / (k + 1) as f64, hk * h / ((k + 1) * (k + 2)) as f64);
+            hk *= h / (k + 1) as f64;
+        }
+        let mut hk = h / 2.0; // h^(k+1) / (k+2)!
+        for k in 0..QUADRATIC_TERMS {
+            w.quad[k] = hk * (2.0 / (k + 3) as f64 - 1.0);
+            hk *= h / (k + 3) as f64;
+        }
+        w
+    }
+}
+
+/// Where the closed forms are well conditioned (they cancel as omega h goes to 0).
+fn closed_form_holds(omega: f64, zeta: f64, h: f64) -> bool {
+    omega * h >= 0.01 && zeta < 1.0
+}
+
+fn quadratic_closed_form_holds(omega: f64, zeta: f64, h: f64) -> bool {
+    omega * h >= 0.1 && zeta < 1.0
+}
+
 impl StepCoefficients {
     /// Exact coefficients for step h: closed form where it is well conditioned, else the
-    /// matrix exponential (short sub-steps, where the closed form would cancel).
+    /// power series (short sub-steps, where the closed form would cancel).
     pub fn new(omega: f64, zeta: f64, h: f64) -> Self {
-        if omega * h >= 0.01 && zeta < 1.0 {
+        if closed_form_holds(omega, zeta, h) {
             Self::closed_form(omega, zeta, h)
         } else {
             Self::series(omega, zeta, h)
+        }
+    }
+
+    /// `new`, with the mode's powers and the step's series weights at hand (the same bits): a
+    /// step of many modes shares the weights, and a mode its powers over every step.
+    pub fn with_series(omega: f64, zeta: f64, h: f64, powers: &OscillatorPowers, weights: &SeriesWeights) -> Self {
+        if closed_form_holds(omega, zeta, h) {
+            Self::closed_form(omega, zeta, h)
+        } else {
+            Self::series_from(powers, weights)
         }
     }
 
@@ -86,21 +161,20 @@ impl StepCoefficients {
     /// Phi = sum A^k h^k/k!, and the force responses sum A^k h^(k+1)/(k+1)! (constant) and
     /// sum A^k h^(k+1)/(k+2)! (unit ramp). Twelve terms reach rounding for omega h < 0.01.
     pub fn series(omega: f64, zeta: f64, h: f64) -> Self {
-        let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
-        let mut p = [[1.0, 0.0], [0.0, 1.0]];
+        Self::series_from(&OscillatorPowers::new(omega, zeta), &SeriesWeights::new(h))
+    }
+
+    fn series_from(powers: &OscillatorPowers, w: &SeriesWeights) -> Self {
         let mut phi = [[0.0; 2]; 2];
         let (mut i1, mut i2) = ([0.0; 2], [0.0; 2]);
-        let mut hk = 1.0; // h^k / k!
-        for k in 0..12 {
-            let (c1, c2) = (hk * h / (k + 1) as f64, hk * h / ((k + 1) * (k + 2)) as f64);
+        for k in 0..SERIES_TERMS {
+            let (p, hk, c1, c2) = (&powers.powers[k], w.hk[k], w.c1[k], w.c2[k]);
             for r in 0..2 {
                 phi[r][0] += p[r][0] * hk;
                 phi[r][1] += p[r][1] * hk;
                 i1[r] += p[r][1] * c1;
                 i2[r] += p[r][1] * c2;
             }
-            p = times_oscillator(&p, a[1]);
-            hk *= h / (k + 1) as f64;
         }
         StepCoefficients { a: phi, b0: [i1[0] - i2[0], i1[1] - i2[1]], b1: i2 }
     }
@@ -110,32 +184,44 @@ impl StepCoefficients {
     /// through an earlier force too (docs/model.md §7). Closed form where it is well conditioned
     /// (it cancels as (omega h)^-4), else the power series.
     pub fn quadratic(&self, omega: f64, zeta: f64, h: f64) -> [f64; 2] {
-        if omega * h >= 0.1 && zeta < 1.0 {
-            // Particular solution of q'' + 2 sigma q' + w^2 q = tau^2: a tau^2 + b tau + c.
-            let (w2, sigma) = (omega * omega, zeta * omega);
-            let qa = 1.0 / w2;
-            let qb = -4.0 * sigma * qa / w2;
-            let qc = -(2.0 * qa + 2.0 * sigma * qb) / w2;
-            let q = qa * h * h + qb * h + qc - self.a[0][0] * qc - self.a[0][1] * qb;
-            let v = 2.0 * qa * h + qb - self.a[1][0] * qc - self.a[1][1] * qb;
-            // s (s - 1) = tau^2 / h^2 - tau / h, and b1 is the response to tau / h.
-            [q / (h * h) - self.b1[0], v / (h * h) - self.b1[1]]
+        if quadratic_closed_form_holds(omega, zeta, h) {
+            self.quadratic_closed_form(omega, zeta, h)
         } else {
-            // The response to s^2 is sum A^k h^(k+1) 2 / (k+3)!, to s sum A^k h^(k+1) / (k+2)!.
-            let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
-            let mut p = [[1.0, 0.0], [0.0, 1.0]];
-            let mut r = [0.0; 2];
-            let mut hk = h / 2.0; // h^(k+1) / (k+2)!
-            for k in 0..16 {
-                let c = hk * (2.0 / (k + 3) as f64 - 1.0);
-                for (r, row) in r.iter_mut().zip(&p) {
-                    *r += row[1] * c;
-                }
-                p = times_oscillator(&p, a[1]);
-                hk *= h / (k + 3) as f64;
-            }
-            r
+            Self::quadratic_series(&OscillatorPowers::new(omega, zeta), &SeriesWeights::new(h))
         }
+    }
+
+    /// `quadratic`, with the mode's powers and the step's series weights at hand (the same bits).
+    pub fn quadratic_with_series(&self, omega: f64, zeta: f64, h: f64, powers: &OscillatorPowers, weights: &SeriesWeights) -> [f64; 2] {
+        if quadratic_closed_form_holds(omega, zeta, h) {
+            self.quadratic_closed_form(omega, zeta, h)
+        } else {
+            Self::quadratic_series(powers, weights)
+        }
+    }
+
+    fn quadratic_closed_form(&self, omega: f64, zeta: f64, h: f64) -> [f64; 2] {
+        // Particular solution of q'' + 2 sigma q' + w^2 q = tau^2: a tau^2 + b tau + c.
+        let (w2, sigma) = (omega * omega, zeta * omega);
+        let qa = 1.0 / w2;
+        let qb = -4.0 * sigma * qa / w2;
+        let qc = -(2.0 * qa + 2.0 * sigma * qb) / w2;
+        let q = qa * h * h + qb * h + qc - self.a[0][0] * qc - self.a[0][1] * qb;
+        let v = 2.0 * qa * h + qb - self.a[1][0] * qc - self.a[1][1] * qb;
+        // s (s - 1) = tau^2 / h^2 - tau / h, and b1 is the response to tau / h.
+        [q / (h * h) - self.b1[0], v / (h * h) - self.b1[1]]
+    }
+
+    /// The response to s^2 is sum A^k h^(k+1) 2 / (k+3)!, to s sum A^k h^(k+1) / (k+2)!.
+    fn quadratic_series(powers: &OscillatorPowers, w: &SeriesWeights) -> [f64; 2] {
+        let mut r = [0.0; 2];
+        for k in 0..QUADRATIC_TERMS {
+            let c = w.quad[k];
+            for (r, row) in r.iter_mut().zip(&powers.powers[k]) {
+                *r += row[1] * c;
+            }
+        }
+        r
     }
 
     /// Homogeneous solution plus the particular solution `A + B tau` of the ramp force.

@@ -8,7 +8,7 @@
 use crate::maths;
 use crate::model::contact_normal::Normal;
 use crate::model::mesh_force::{MAX_DIRS, NOMINAL};
-use crate::model::modal_step::StepCoefficients;
+use crate::model::modal_step::{OscillatorPowers, SeriesWeights, StepCoefficients};
 use crate::model::system::{System, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, NDOF, PINION_ROT, PINION_X, PINION_Y};
 
 /// Coefficients of a step of length h for every active mode, one array per coefficient (so that
@@ -102,6 +102,8 @@ pub(super) struct ModalIntegrator {
     rows: [[f64; NDOF]; NDOF],
     /// Row a: active mode a's shape over the DOFs (`rows` transposed), for all DOFs at once.
     shapes: [[f64; NDOF]; NDOF],
+    /// Each active mode's powers of its oscillator matrix, for the power series of short steps.
+    powers: Vec<OscillatorPowers>,
     zeta: f64,
 }
 
@@ -131,6 +133,7 @@ impl ModalIntegrator {
             rows: std::array::from_fn(|d| col(&|i| phi[(d, i)])),
             shapes: std::array::from_fn(|a| if a < modes.len() { std::array::from_fn(|d| phi[(d, modes[a])]) } else { [0.0; NDOF] }),
             zeta: system.damping_ratio,
+            powers: modes.iter().map(|&i| OscillatorPowers::new(system.omega[i], system.damping_ratio)).collect(),
         }
     }
 
@@ -208,14 +211,16 @@ impl ModalIntegrator {
         out.a00_quad = 0.0;
         let mut a00 = [0.0; NDOF];
         let mut a00_quad = [0.0; NDOF];
-        for a in 0..na {
+        // The step's weights in the power series, shared by the modes that take it.
+        let weights = SeriesWeights::new(h);
+        for (a, powers) in self.powers.iter().enumerate().take(na) {
             let (w, b) = (self.omega[a], self.b_nom[a]);
-            let c = StepCoefficients::new(w, zeta, h);
+            let c = StepCoefficients::with_series(w, zeta, h, powers, &weights);
             [[out.aqq[a], out.aqv[a]], [out.avq[a], out.avv[a]]] = c.a;
             [out.bq0[a], out.bv0[a]] = c.b0;
             [out.bq1[a], out.bv1[a]] = c.b1;
             a00[a] = c.b1[0] * b * b;
-            [out.quad_q[a], out.quad_v[a]] = if quadratic { c.quadratic(w, zeta, h) } else { [0.0; 2] };
+            [out.quad_q[a], out.quad_v[a]] = if quadratic { c.quadratic_with_series(w, zeta, h, powers, &weights) } else { [0.0; 2] };
             a00_quad[a] = out.quad_q[a] * b * b;
         }
         // Summed as iterators sum, in mode order.
