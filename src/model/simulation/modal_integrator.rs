@@ -254,14 +254,30 @@ impl ModalIntegrator {
             eta_dot: [0.0; NDOF],
             weights: EndWeights { end_q: [0.0; NDOF], end_v: [0.0; NDOF], a00: c.a00 + k_end * c.a00_quad },
         };
-        for a in 0..self.na {
+        // Two modes at a time, as two identical chains the compiler pairs into vector lanes: each
+        // lane's operations are the scalar ones, so the same bits. The arrays hold NDOF entries,
+        // zero beyond the active modes, so the pair past an odd count stays inside them.
+        let lane = |a: usize| {
             let ext = self.b_brake[a] * tb;
             let f0 = ext + m0[a];
             let corr = k_prev * m_prev[a] - k_start * m0[a];
-            out.eta[a] = c.aqq[a] * eta[a] + c.aqv[a] * eta_dot[a] + c.bq0[a] * f0 + c.bq1[a] * ext + quad_q[a] * corr;
-            out.eta_dot[a] = c.avq[a] * eta[a] + c.avv[a] * eta_dot[a] + c.bv0[a] * f0 + c.bv1[a] * ext + quad_v[a] * corr;
-            out.weights.end_q[a] = c.bq1[a] + k_end * quad_q[a];
-            out.weights.end_v[a] = c.bv1[a] + k_end * quad_v[a];
+            (
+                c.aqq[a] * eta[a] + c.aqv[a] * eta_dot[a] + c.bq0[a] * f0 + c.bq1[a] * ext + quad_q[a] * corr,
+                c.avq[a] * eta[a] + c.avv[a] * eta_dot[a] + c.bv0[a] * f0 + c.bv1[a] * ext + quad_v[a] * corr,
+                c.bq1[a] + k_end * quad_q[a],
+                c.bv1[a] + k_end * quad_v[a],
+            )
+        };
+        let mut a = 0;
+        while a < self.na && a + 1 < NDOF {
+            let (l0, l1) = (lane(a), lane(a + 1));
+            (out.eta[a], out.eta_dot[a], out.weights.end_q[a], out.weights.end_v[a]) = l0;
+            (out.eta[a + 1], out.eta_dot[a + 1], out.weights.end_q[a + 1], out.weights.end_v[a + 1]) = l1;
+            a += 2;
+        }
+        // All NDOF modes active and NDOF odd: the last alone.
+        if a < self.na {
+            (out.eta[a], out.eta_dot[a], out.weights.end_q[a], out.weights.end_v[a]) = lane(a);
         }
         out
     }
@@ -301,15 +317,24 @@ impl ModalIntegrator {
         }
         let dirs = &dirs[..nd];
         let w = &free.weights;
-        for a in 0..self.na {
+        let lane = |a: usize| {
             // In normal order, as a sum from -0.0 would add them: the same bits.
             let mut fm = c[NOMINAL][a] * p[NOMINAL];
             for &d in dirs {
                 fm += c[d][a] * p[d];
             }
-            eta[a] = free.eta[a] + w.end_q[a] * fm;
-            eta_dot[a] = free.eta_dot[a] + w.end_v[a] * fm;
-            mesh_modal[a] = fm;
+            (free.eta[a] + w.end_q[a] * fm, free.eta_dot[a] + w.end_v[a] * fm, fm)
+        };
+        // Two modes at a time, as in `free_response`; past the active modes nothing is written.
+        let mut a = 0;
+        while a + 1 < self.na {
+            let (l0, l1) = (lane(a), lane(a + 1));
+            (eta[a], eta_dot[a], mesh_modal[a]) = l0;
+            (eta[a + 1], eta_dot[a + 1], mesh_modal[a + 1]) = l1;
+            a += 2;
+        }
+        if a < self.na {
+            (eta[a], eta_dot[a], mesh_modal[a]) = lane(a);
         }
     }
 
