@@ -199,6 +199,8 @@ pub fn inspect(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) 
     let range = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max) - v.iter().copied().fold(f64::INFINITY, f64::min);
     let trace = composite_trace(frame, teeth, &deviation);
     let per_pitch = COMPOSITE_POINTS;
+    // A window wraps round the gear at most once (below).
+    debug_assert!(trace.is_empty() || trace.len() >= per_pitch);
     let composite_tooth = (0..trace.len())
         .map(|i| {
             // The window of per_pitch + 1 points from i, wrapping round the gear, in one pass

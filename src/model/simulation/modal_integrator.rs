@@ -3,7 +3,8 @@
 //! step length, and the physical DOFs and accelerations read back from the modal state.
 //!
 //! Per-mode data sit in fixed arrays of NDOF entries, of which the first `na` (the active modes)
-//! are used: no heap, no bounds the compiler cannot see.
+//! are used: no heap in a step, no bounds the compiler cannot see (the modes' matrix powers are
+//! allocated once, at the build).
 
 use crate::maths;
 use crate::model::contact_normal::Normal;
@@ -148,10 +149,10 @@ impl ModalIntegrator {
         self.rows[d][..self.na].iter().zip(modal).map(|(r, m)| r * m).sum()
     }
 
-    #[inline]
     /// Every DOF's physical value from modal ones: `dof` for each d, in one pass over the modes.
     /// Each DOF's sum runs over the modes in the same order from the same start (-0.0, where
     /// an iterator's `sum` starts), so each is `dof`'s value to the bit.
+    #[inline]
     pub(super) fn physical(&self, modal: &[f64; NDOF]) -> [f64; NDOF] {
         let mut x = [-0.0; NDOF];
         for (shape, &m) in self.shapes[..self.na].iter().zip(modal) {
