@@ -99,9 +99,7 @@ pub(super) struct ModalIntegrator {
     pub(super) b_nom: [f64; NDOF],
     pub(super) b_brake: [f64; NDOF],
     pub(super) b_speed: [f64; NDOF],
-    /// Row d: DOF d's share of each active mode (the mode shapes, transposed).
-    rows: [[f64; NDOF]; NDOF],
-    /// Row a: active mode a's shape over the DOFs (`rows` transposed), for all DOFs at once.
+    /// Row a: active mode a's shape over the DOFs (zero rows past the active modes).
     shapes: [[f64; NDOF]; NDOF],
     /// Each active mode's powers of its oscillator matrix, for the power series of short steps.
     powers: Vec<OscillatorPowers>,
@@ -131,7 +129,6 @@ impl ModalIntegrator {
                 system.mass[PINION_ROT] * phi[(PINION_ROT, i)]
                     + ratio * (system.mass[GEAR_ROT] * phi[(GEAR_ROT, i)] + system.mass[BRAKE_ROT] * phi[(BRAKE_ROT, i)])
             }),
-            rows: std::array::from_fn(|d| col(&|i| phi[(d, i)])),
             shapes: std::array::from_fn(|a| if a < modes.len() { std::array::from_fn(|d| phi[(d, modes[a])]) } else { [0.0; NDOF] }),
             zeta: system.damping_ratio,
             powers: modes.iter().map(|&i| OscillatorPowers::new(system.omega[i], system.damping_ratio)).collect(),
@@ -146,7 +143,7 @@ impl ModalIntegrator {
     /// Physical displacement (or velocity, acceleration) of a DOF from modal ones.
     #[inline]
     pub(super) fn dof(&self, d: usize, modal: &[f64; NDOF]) -> f64 {
-        self.rows[d][..self.na].iter().zip(modal).map(|(r, m)| r * m).sum()
+        self.shapes[..self.na].iter().zip(modal).map(|(shape, m)| shape[d] * m).sum()
     }
 
     /// Every DOF's physical value from modal ones: `dof` for each d, in one pass over the modes.
@@ -166,9 +163,8 @@ impl ModalIntegrator {
     /// Participation of each active mode in a contact normal: the normal's approach
     /// (`Normal::approach`) of the mode's in-plane shape.
     pub(super) fn participation(&self, nrm: &Normal, out: &mut [f64; NDOF]) {
-        let r = &self.rows;
-        for (a, o) in out.iter_mut().enumerate().take(self.na) {
-            *o = nrm.approach(&[r[PINION_X][a], r[PINION_Y][a], r[PINION_ROT][a], r[GEAR_X][a], r[GEAR_Y][a], r[GEAR_ROT][a]]);
+        for (o, r) in out.iter_mut().zip(&self.shapes[..self.na]) {
+            *o = nrm.approach(&[r[PINION_X], r[PINION_Y], r[PINION_ROT], r[GEAR_X], r[GEAR_Y], r[GEAR_ROT]]);
         }
     }
 

@@ -266,7 +266,8 @@ impl Simulation {
             c[RECESS] = [0.0; NDOF];
             let mut sol = self.contact.step(m, &reduced[..pos.n], &present, &pos.normals, eta_f, w, c);
             apply(st, c, &sol);
-            let q = IN_PLANE.map(|d| m.dof(d, &st.eta));
+            let x = m.physical(&st.eta);
+            let q = IN_PLANE.map(|d| x[d]);
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
                 sol.y[d] = pos.normals[d].approach(&q);
             }
