@@ -70,6 +70,7 @@ pub(super) struct Mesh {
 
 /// The next zone change inside a motion of the mesh: the fraction of the motion at which it
 /// happens, and the mesh position just after it.
+#[derive(Clone, Copy)]
 pub(super) struct ZoneChange {
     pub(super) theta: f64,
     target: f64,
@@ -209,9 +210,11 @@ impl Mesh {
         }
     }
 
-    /// The mesh position just after the pair `m` slots old at `index` passes the zone boundary
-    /// `bound` (travel `target`, unwrapped relative to `index`) in the direction of `delta`.
-    fn after_event(&self, index: i64, target: f64, m: i64, bound: f64, delta: f64) -> (i64, f64) {
+    /// The mesh position just after a zone change of a motion by `delta` from mesh index `index`:
+    /// the pair `m` slots old at `index` passes the zone boundary `bound` at travel `target`
+    /// (unwrapped relative to `index`).
+    pub(super) fn after_zone_change(&self, index: i64, c: &ZoneChange, delta: f64) -> (i64, f64) {
+        let ZoneChange { target, m, bound, .. } = *c;
         let pb = self.geo.base_pitch;
         let pair = index - m; // the pair's identity does not change with the index
         let k = (target / pb).floor();
@@ -269,10 +272,5 @@ impl Mesh {
             }
         }
         first
-    }
-
-    /// The mesh position just after a zone change of a motion by `delta` from mesh index `index`.
-    pub(super) fn after_zone_change(&self, index: i64, c: &ZoneChange, delta: f64) -> (i64, f64) {
-        self.after_event(index, c.target, c.m, c.bound, delta)
     }
 }

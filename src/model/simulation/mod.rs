@@ -367,8 +367,8 @@ impl Simulation {
         if forces.any(|x| x.abs() > 1e10) || s.solution.y.iter().any(|y| y.abs() > 1.0) {
             return Err("the state holds mesh forces or approaches beyond the physical bounds (1e10 N, 1 m)".into());
         }
-        for d in 0..NDOF {
-            let (q, v) = (self.modal.dof(d, &s.eta), self.modal.dof(d, &s.eta_dot));
+        let (qs, vs) = (self.modal.physical(&s.eta), self.modal.physical(&s.eta_dot));
+        for (d, (&q, &v)) in qs.iter().zip(&vs).enumerate() {
             let bound = if matches!(d, PINION_ROT | GEAR_ROT | BRAKE_ROT | PINION_TILT_X | PINION_TILT_Y | GEAR_TILT_X | GEAR_TILT_Y) {
                 1.0
             } else {
