@@ -19,4 +19,4 @@ pub struct ReadmeDoctests;
 
 // The FMU's C symbols, only in the shared library that fmu-build packs.
 #[cfg(feature = "fmi-export")]
-fmi_layer::export_fmi2!(crate::fmu::GearDynFmu);
+fmi_layer::export_fmu!(crate::fmu::GearDynFmu);

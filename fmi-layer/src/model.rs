@@ -98,6 +98,11 @@ pub trait CoSimulation: Sized + 'static {
     }
     /// Advance by h > 0 with the inputs in `values`.
     fn do_step(&mut self, h: f64, values: &Values) -> Result<(), ModelError>;
+    /// The values of the table's array `k` (`VariableTable::arrays`) when the model fills it
+    /// (`ArrayLength::SizedBy`): `out` has the current size. By default nothing is written.
+    fn read_array(&self, k: usize, out: &mut [f64]) {
+        let _ = (k, out);
+    }
     fn snapshot(&self) -> Self::Snapshot;
     /// Restore a snapshot; refuse (changing nothing) one this model could not have produced:
     /// non-finite or non-physical dynamic state, inconsistent sizes. A snapshot may come from

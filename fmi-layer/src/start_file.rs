@@ -128,6 +128,27 @@ pub fn render(pairs: &[(&str, Value)]) -> String {
     s
 }
 
+/// The table's rows with other start values for some parameters and inputs (a case FMU's model
+/// description), checked as the binary will read them: `render` of the same pairs.
+pub fn rows_with<M: crate::CoSimulation>(overrides: &[(&str, Value)]) -> Result<Vec<Variable>, String> {
+    use crate::table::Start;
+    let table = M::table();
+    let text = render(overrides);
+    let parsed = parse(table, &text, &|t| crate::enum_items::<M>(t))?;
+    let mut vars = table.vars().to_vec();
+    for (i, v) in parsed {
+        vars[i].start = match v {
+            Value::Real(x) => Start::Real(x),
+            Value::Integer(x) => Start::Integer(x),
+            Value::Boolean(x) => Start::Boolean(x),
+            // The table's rows hold 'static strings: an override lives as long as the process (a
+            // packing tool's, which writes a few such descriptions and exits).
+            Value::String(s) => Start::String(Box::leak(s.clone().into_boxed_str())),
+        };
+    }
+    Ok(vars)
+}
+
 #[cfg(test)]
 mod tests {
     use super::uri_to_path_text;

@@ -123,6 +123,27 @@ impl Variable {
     }
 }
 
+/// An array of Real outputs (FMI 3.0; FMI 2.0 has no arrays and does not show them): its
+/// values are its scalar rows', or the model's (`CoSimulation::read_array`).
+#[derive(Clone, Copy, Debug)]
+pub struct ArrayVariable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub unit: Option<&'static str>,
+    pub display_unit: Option<&'static str>,
+    pub description: &'static str,
+    pub length: ArrayLength,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ArrayLength {
+    /// The values of these scalar Real rows, in order: a vector beside its components.
+    Of(&'static [&'static str]),
+    /// As many values as this Integer parameter says, filled by the model. The parameter is a
+    /// structural parameter (FMI 3.0: UInt64, settable only before initialisation).
+    SizedBy(&'static str),
+}
+
 /// A unit with SI base exponents (kg, m, s, rad) and display units `(name, factor)`:
 /// display value = factor x value.
 #[derive(Clone, Copy, Debug)]
@@ -145,6 +166,12 @@ pub struct EnumType {
 /// 64-bit hashes), so it changes whenever the interface does, and only then. Start values are
 /// left out so that one binary serves FMUs with other defaults (see `start_file`).
 pub fn interface_guid(info: &ModelInfo, vars: &[Variable]) -> String {
+    interface_guid_with_arrays(info, vars, &[])
+}
+
+/// The interface GUID of scalars and arrays (FMI 3.0's instantiationToken); without arrays it is
+/// `interface_guid`'s.
+pub fn interface_guid_with_arrays(info: &ModelInfo, vars: &[Variable], arrays: &[ArrayVariable]) -> String {
     let mut text = String::new();
     let _ = write!(text, "{}|{}|", info.model_name, info.model_identifier);
     for v in vars {
@@ -156,6 +183,9 @@ pub fn interface_guid(info: &ModelInfo, vars: &[Variable]) -> String {
     }
     for e in info.enum_types {
         let _ = write!(text, "{}{:?};", e.name, e.items.iter().map(|i| (i.0, i.1)).collect::<Vec<_>>());
+    }
+    for a in arrays {
+        let _ = write!(text, "[]{}:{}:{:?}:{:?}:{:?};", a.name, a.vr, a.unit, a.display_unit, a.length);
     }
     let fnv = |seed: u64| text.bytes().fold(seed, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3));
     let (a, b) = (fnv(0xcbf29ce484222325), fnv(0x84222325cbf29ce4));
@@ -195,6 +225,12 @@ pub struct VariableTable {
     rows: Rows,
     by_vr: HashMap<u32, usize>,
     by_name: HashMap<&'static str, usize>,
+    arrays: Vec<ArrayVariable>,
+    /// Per array: the rows of its elements (`ArrayLength::Of`), or none.
+    elements: Vec<Vec<usize>>,
+    arrays_by_vr: HashMap<u32, usize>,
+    /// Per row: it sizes an array.
+    structural: Vec<bool>,
 }
 
 /// Rows a model wrote as a constant, or rows built at run time that the table owns.
@@ -221,7 +257,62 @@ impl VariableTable {
         };
         let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
         let by_name = vars.iter().enumerate().map(|(i, v)| (v.name, i)).collect();
-        VariableTable { rows, by_vr, by_name }
+        let structural = vec![false; vars.len()];
+        VariableTable { rows, by_vr, by_name, arrays: vec![], elements: vec![], arrays_by_vr: HashMap::new(), structural }
+    }
+
+    /// The table with arrays beside its rows. Panics (a programming error, caught in tests) on an
+    /// array whose value reference a row has, whose element is not a Real row, or whose size is
+    /// not an Integer parameter.
+    pub fn with_arrays(mut self, arrays: &[ArrayVariable]) -> Self {
+        for a in arrays {
+            assert!(
+                !self.by_vr.contains_key(&a.vr) && !self.arrays_by_vr.contains_key(&a.vr),
+                "array {}: value reference {} is taken",
+                a.name,
+                a.vr
+            );
+            let elements = match a.length {
+                ArrayLength::Of(names) => names
+                    .iter()
+                    .map(|n| {
+                        let i = self.index(n);
+                        assert!(self.vars()[i].ty == VarType::Real, "array {}: element {n} is not Real", a.name);
+                        i
+                    })
+                    .collect(),
+                ArrayLength::SizedBy(n) => {
+                    let i = self.index(n);
+                    let v = &self.vars()[i];
+                    assert!(
+                        v.ty == VarType::Integer && v.causality == Causality::Parameter && v.min.is_some_and(|m| m >= 1.0),
+                        "array {}: its size {n} is not an Integer parameter with min >= 1",
+                        a.name
+                    );
+                    self.structural[i] = true;
+                    vec![]
+                }
+            };
+            self.arrays_by_vr.insert(a.vr, self.arrays.len());
+            self.arrays.push(*a);
+            self.elements.push(elements);
+        }
+        self
+    }
+
+    pub fn arrays(&self) -> &[ArrayVariable] {
+        &self.arrays
+    }
+    pub fn index_of_array_vr(&self, vr: u32) -> Option<usize> {
+        self.arrays_by_vr.get(&vr).copied()
+    }
+    /// The rows of array `k`'s elements (empty for an array the model fills).
+    pub fn array_elements(&self, k: usize) -> &[usize] {
+        &self.elements[k]
+    }
+    /// Row `i` sizes an array: a structural parameter.
+    pub fn is_structural(&self, i: usize) -> bool {
+        self.structural[i]
     }
 
     /// The rows, in the model's order, for as long as the table (the misuse above, with the

@@ -26,8 +26,81 @@ use quick_xml::Reader;
 mod platforms;
 use platforms::Platform;
 
-/// Parses the XML and checks what an importer relies on. Returns the number of variables.
+/// Parses the XML and checks what an importer relies on, for either version. Returns the number
+/// of variables.
 fn check_model_description(xml: &str) -> Result<usize, String> {
+    if xml.contains(r#"fmiVersion="3.0""#) {
+        check_model_description_fmi3(xml)
+    } else {
+        check_model_description_fmi2(xml)
+    }
+}
+
+/// FMI 3.0: one value-reference space for every variable, scalars and arrays; every output listed
+/// in ModelStructure as an Output, and nothing else; every Dimension's value reference a
+/// structural parameter.
+fn check_model_description_fmi3(xml: &str) -> Result<usize, String> {
+    let mut reader = Reader::from_str(xml);
+    let (mut vrs, mut outputs, mut listed, mut structural, mut dims) =
+        (HashSet::new(), HashSet::new(), HashSet::new(), HashSet::new(), vec![]);
+    let (mut n, mut in_variables) = (0usize, false);
+    loop {
+        match reader.read_event().map_err(|e| format!("XML not well-formed at {}: {e}", reader.buffer_position()))? {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |name: &str| -> Option<String> {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == name.as_bytes())
+                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
+                };
+                match e.name().as_ref() {
+                    b"ModelVariables" => in_variables = true,
+                    b"Float64" | b"Int32" | b"UInt64" | b"Boolean" | b"String" | b"Enumeration" if in_variables => {
+                        n += 1;
+                        let name = attr("name").unwrap_or_default();
+                        let vr = attr("valueReference").ok_or_else(|| format!("{name} has no valueReference"))?;
+                        if !vrs.insert(vr.clone()) {
+                            return Err(format!("value reference {vr} is used twice (again by {name})"));
+                        }
+                        match attr("causality").as_deref() {
+                            Some("output") => {
+                                outputs.insert(vr);
+                            }
+                            Some("structuralParameter") => {
+                                structural.insert(vr);
+                            }
+                            _ => {}
+                        }
+                    }
+                    b"Dimension" => {
+                        if let Some(vr) = attr("valueReference") {
+                            dims.push(vr);
+                        }
+                    }
+                    b"Output" => {
+                        listed.insert(attr("valueReference").ok_or("Output without valueReference")?);
+                    }
+                    _ => {}
+                }
+            }
+            Event::End(e) if e.name().as_ref() == b"ModelVariables" => in_variables = false,
+            _ => {}
+        }
+    }
+    if outputs != listed {
+        return Err(format!(
+            "ModelStructure/Output differs from the outputs: {:?}",
+            outputs.symmetric_difference(&listed).collect::<Vec<_>>()
+        ));
+    }
+    if let Some(vr) = dims.iter().find(|vr| !structural.contains(*vr)) {
+        return Err(format!("a Dimension refers to value reference {vr}, which is not a structural parameter"));
+    }
+    Ok(n)
+}
+
+fn check_model_description_fmi2(xml: &str) -> Result<usize, String> {
     let mut reader = Reader::from_str(xml);
     let (mut vrs, mut outputs, mut listed) = (HashSet::new(), Vec::new(), HashSet::new());
     let (mut index, mut in_outputs, mut current_type_key) = (0usize, false, None::<(String, String)>);
@@ -93,6 +166,8 @@ struct Model {
     identifier: &'static str,
     package: &'static str,
     model_description: fn() -> String,
+    /// The FMI 3.0 description: the same binary packed as `<identifier>3.fmu`.
+    model_description_fmi3: fn() -> String,
     documentation: fn() -> String,
 }
 
@@ -101,18 +176,21 @@ const MODELS: &[Model] = &[
         identifier: "GearDyn",
         package: "geardyn",
         model_description: geardyn::fmu::model_description,
+        model_description_fmi3: geardyn::fmu::model_description_fmi3,
         documentation: geardyn::fmu::documentation,
     },
     Model {
         identifier: "Motor",
         package: "rig-motor",
         model_description: rig_motor::model_description,
+        model_description_fmi3: rig_motor::model_description_fmi3,
         documentation: rig_motor::documentation,
     },
     Model {
         identifier: "Brake",
         package: "rig-brake",
         model_description: rig_brake::model_description,
+        model_description_fmi3: rig_brake::model_description_fmi3,
         documentation: rig_brake::documentation,
     },
 ];
@@ -135,6 +213,17 @@ fn build_binaries(m: &Model, platforms: &[Platform]) -> Result<Vec<(String, Vec<
             Ok((format!("{}/{}", p.folder(), p.library(m.identifier)), bytes))
         })
         .collect()
+}
+
+/// The same binaries under FMI 3.0's folder names.
+fn fmi3_binaries(binaries: &[(String, Vec<u8>)]) -> Vec<(String, Vec<u8>)> {
+    let mut out = vec![];
+    for (name, bytes) in binaries {
+        let (folder, file) = name.split_once('/').expect("folder/file");
+        let platform = Platform::of_folder(folder).expect("a known platform folder");
+        out.extend(platform.folders_fmi3().iter().map(|f| (format!("{f}/{file}"), bytes.clone())));
+    }
+    out
 }
 
 fn target_dir() -> PathBuf {
@@ -181,12 +270,14 @@ fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
 
 fn run(platforms: &[Platform]) -> Result<PathBuf, String> {
     let xml = geardyn::fmu::model_description();
-    let checked_in = root().join("modelDescription").join("modelDescription.xml");
-    if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
-        eprintln!(
-            "fmu-build: warning: {} differs from the variable table; regenerate it (and docs/variables.md) with `cargo run -p fmu-build -- --write-model-description`",
-            checked_in.display()
-        );
+    for (xml, file) in [(xml, "modelDescription.xml"), (geardyn::fmu::model_description_fmi3(), "fmi3/modelDescription.xml")] {
+        let checked_in = root().join("modelDescription").join(file);
+        if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
+            eprintln!(
+                "fmu-build: warning: {} differs from the variable table; regenerate it (and docs/variables.md) with `cargo run -p fmu-build -- --write-model-description`",
+                checked_in.display()
+            );
+        }
     }
     let out_dir = target_dir().join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
@@ -197,6 +288,10 @@ fn run(platforms: &[Platform]) -> Result<PathBuf, String> {
         let size = std::fs::metadata(&fmu_path).map(|m| m.len()).unwrap_or(0);
         let each: Vec<String> = binaries.iter().map(|(name, b)| format!("{name} {:.2} MB", b.len() as f64 * 1e-6)).collect();
         eprintln!("fmu-build: {n} variables; wrote {} ({:.2} MB: {})", fmu_path.display(), size as f64 * 1e-6, each.join(", "));
+        // The same library exports fmi3*: only the description differs.
+        let fmu3_path = out_dir.join(format!("{}3.fmu", m.identifier));
+        let n3 = pack(m, &fmu3_path, &(m.model_description_fmi3)(), &fmi3_binaries(&binaries), None, &[])?;
+        eprintln!("fmu-build: {n3} variables (FMI 3.0); wrote {}", fmu3_path.display());
     }
     let set_b = out_dir.join("GearDyn_setB.json");
     std::fs::write(&set_b, geardyn::fmu::set_b_json()).map_err(|e| e.to_string())?;
@@ -269,9 +364,18 @@ fn main() {
             eprintln!("fmu-build: {e}");
             std::process::exit(1);
         }
+        let xml3 = geardyn::fmu::model_description_fmi3();
+        if let Err(e) = check_model_description(&xml3) {
+            eprintln!("fmu-build: FMI 3.0: {e}");
+            std::process::exit(1);
+        }
         std::fs::write(root.join("modelDescription/modelDescription.xml"), xml).expect("write modelDescription.xml");
+        std::fs::create_dir_all(root.join("modelDescription/fmi3")).expect("create modelDescription/fmi3");
+        std::fs::write(root.join("modelDescription/fmi3/modelDescription.xml"), xml3).expect("write fmi3/modelDescription.xml");
         std::fs::write(root.join("docs/variables.md"), geardyn::fmu::variables_markdown()).expect("write docs/variables.md");
-        eprintln!("fmu-build: wrote modelDescription/modelDescription.xml and docs/variables.md");
+        eprintln!(
+            "fmu-build: wrote modelDescription/modelDescription.xml, modelDescription/fmi3/modelDescription.xml and docs/variables.md"
+        );
         return;
     }
     let args: Vec<String> = std::env::args().collect();

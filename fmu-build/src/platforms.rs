@@ -35,6 +35,22 @@ impl Platform {
         }
     }
 
+    /// FMI 3.0's folders for this platform's binary (`<arch>-<os>`): the macOS binary holds both
+    /// slices, so it serves both.
+    pub fn folders_fmi3(self) -> &'static [&'static str] {
+        match self {
+            Platform::Linux64 => &["x86_64-linux"],
+            Platform::Win64 => &["x86_64-windows"],
+            Platform::Aarch64Linux => &["aarch64-linux"],
+            Platform::Darwin64 => &["x86_64-darwin", "aarch64-darwin"],
+        }
+    }
+
+    /// The platform of an FMI 2.0 binaries folder.
+    pub fn of_folder(folder: &str) -> Option<Platform> {
+        ALL.iter().copied().find(|p| p.folder() == folder)
+    }
+
     pub fn parse(name: &str) -> Result<Vec<Platform>, String> {
         if name == "all" {
             return Ok(ALL.to_vec());

@@ -1,4 +1,4 @@
-//! The GearDyn FMU: the model behind the generic FMI 2.0 layer. It maps the variable table
+//! The GearDyn FMU: the model behind the generic FMI layer (2.0 and 3.0). It maps the variable table
 //! onto `Parameters`, `Inputs` and `Outputs`; the FMI layer never sees a gear.
 
 pub mod variables;
@@ -192,7 +192,7 @@ impl CoSimulation for GearDynFmu {
     }
 
     fn table() -> &'static VariableTable {
-        TABLE.get_or_init(|| VariableTable::owning(variables::rows()))
+        TABLE.get_or_init(|| VariableTable::owning(variables::rows()).with_arrays(&variables::ARRAYS))
     }
 
     fn build(values: &Values) -> Result<Self, ModelError> {
@@ -269,6 +269,16 @@ impl CoSimulation for GearDynFmu {
         Ok(())
     }
 
+    fn read_array(&self, k: usize, out: &mut [f64]) {
+        // The one array the model fills (the others are vectors of scalar rows).
+        if k == variables::SA_WAVEFORM {
+            match self.sa.average() {
+                Some(avg) => out.iter_mut().zip(avg).for_each(|(o, a)| *o = a),
+                None => out.fill(0.0),
+            }
+        }
+    }
+
     fn snapshot(&self) -> Snapshot {
         Snapshot { sim: *self.sim.state(), sensor: self.sensor.clone(), last: self.last, sa: self.sa.clone(), indicators: self.indicators }
     }
@@ -320,6 +330,11 @@ impl CoSimulation for GearDynFmu {
 /// modelDescription.xml of GearDyn, as checked in under `modelDescription/`.
 pub fn model_description() -> String {
     fmi_layer::fmi2::model_description::<GearDynFmu>()
+}
+
+/// modelDescription.xml of GearDyn3.fmu, FMI 3.0 (`modelDescription/fmi3/`).
+pub fn model_description_fmi3() -> String {
+    fmi_layer::fmi3::model_description::<GearDynFmu>()
 }
 
 /// The variable list as docs/variables.md holds it (generated; tests/fmu_table.rs keeps it true).

@@ -9,7 +9,7 @@ use crate::model::parameters::{
 };
 use crate::model::simulation::Outputs;
 use crate::model::{Inputs, Parameters, Simulation};
-use fmi_layer::{Capabilities, Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
+use fmi_layer::{ArrayLength, ArrayVariable, Capabilities, Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable};
 
 /// A parameter: its row and how it maps onto `Parameters`.
 pub struct Param {
@@ -651,3 +651,57 @@ pub fn rows() -> Vec<Variable> {
     }
     v
 }
+
+/// The arrays (FMI 3.0 only; GearDyn.fmu, FMI 2.0, has their scalars): the synchronous average,
+/// which the model fills, and the vectors beside their x, y, z rows. Value references from 300.
+pub const SA_WAVEFORM: usize = 0;
+pub const ARRAYS: [ArrayVariable; 6] = [
+    ArrayVariable {
+        name: "sa.waveform",
+        vr: 300,
+        unit: Some("m/s2"),
+        display_unit: None,
+        description: "online synchronous average of the sensor over the gear revolution, at its last whole revolution, sa.points_per_revolution points from the gear angle 0 (zeros before the first)",
+        length: ArrayLength::SizedBy(SA_POINTS.0),
+    },
+    ArrayVariable {
+        name: "pinion.bearing_force",
+        vr: 301,
+        unit: None,
+        display_unit: None,
+        description: "spring force the pinion bearing takes (x, y, z)",
+        length: ArrayLength::Of(&["pinion.bearing_force_x", "pinion.bearing_force_y", "pinion.bearing_force_z"]),
+    },
+    ArrayVariable {
+        name: "gear.bearing_force",
+        vr: 302,
+        unit: None,
+        display_unit: None,
+        description: "spring force the gear bearing takes (x, y, z)",
+        length: ArrayLength::Of(&["gear.bearing_force_x", "gear.bearing_force_y", "gear.bearing_force_z"]),
+    },
+    ArrayVariable {
+        name: "pinion.acceleration",
+        vr: 303,
+        unit: None,
+        display_unit: None,
+        description: "pinion acceleration (x, y, z)",
+        length: ArrayLength::Of(&["pinion.acceleration_x", "pinion.acceleration_y", "pinion.acceleration_z"]),
+    },
+    ArrayVariable {
+        name: "gear.acceleration",
+        vr: 304,
+        unit: None,
+        display_unit: None,
+        description: "gear acceleration (x, y, z)",
+        length: ArrayLength::Of(&["gear.acceleration_x", "gear.acceleration_y", "gear.acceleration_z"]),
+    },
+    ArrayVariable {
+        name: "vibration.acceleration",
+        vr: 305,
+        unit: None,
+        display_unit: None,
+        description: "sum of both gears' accelerations (x, y, z): the sensor",
+        length: ArrayLength::Of(&["vibration.acceleration_x", "vibration.acceleration_y", "vibration.acceleration_z"]),
+    },
+];

@@ -2,31 +2,21 @@
 //! Co-Simulation and Model Exchange interfaces for one model type. Each wrapper only converts
 //! pointers and hands over to `instance`; each is checked at compile time against the header's
 //! function typedef (`let _: fmi2DoStepTYPE = Some(fmi2DoStep);`). Model Exchange functions
-//! exist because some importers bind every symbol; they return fmi2Error with a log line.
+//! exist because some importers bind every symbol; they return fmi2Error with a log line. The
+//! unload hook is `export_fmu!`'s, shared with FMI 3.0.
 
 #[macro_export]
+#[doc(hidden)]
 macro_rules! export_fmi2 {
     ($model:ty) => {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         pub mod fmi2_exports {
             use std::ffi::c_char;
-            use $crate::fmi2::instance::{self as imp, with_instance, ERROR, OK};
+            use $crate::fmi2::instance::{self as imp, status, with_instance, ERROR, OK};
             use $crate::fmi2::state_machine::Function as F;
             use $crate::fmi2::sys::*;
 
             type M = $model;
-
-            /// Runs when the library is unloaded (dlclose, FreeLibrary): frees the model's
-            /// globals and the panic hook, so reloading the FMU does not leak (unload.rs).
-            extern "C" fn unload_globals() {
-                $crate::fmi2::instance::guarded((), || {
-                    // SAFETY: the library is going away; no FMI call runs or follows.
-                    unsafe { <M as $crate::CoSimulation>::unload() };
-                    $crate::panic::uninstall();
-                })
-            }
-
-            $crate::on_unload!(unload_globals);
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -42,16 +32,16 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
                 with_instance::<M>(c, "fmi2SetDebugLogging", F::SetDebugLogging, |i| {
                     // SAFETY: `cats` points to `n` category strings (n = 0 may be NULL), as fmi2SetDebugLogging defines.
-                    let Some(cats) = (unsafe { imp::slice(cats, n) }) else { return i.null_argument("fmi2SetDebugLogging") };
+                    let Some(cats) = (unsafe { imp::slice(cats, n) }) else { return status(i.null_argument("fmi2SetDebugLogging")) };
                     let mut names = Vec::with_capacity(n);
                     for &p in cats {
                         if p.is_null() {
-                            return i.null_argument("fmi2SetDebugLogging");
+                            return status(i.null_argument("fmi2SetDebugLogging"));
                         }
                         // SAFETY: `p` is non-NULL (checked above) and, by the standard, a NUL-terminated category name.
                         match unsafe { std::ffi::CStr::from_ptr(p) }.to_str() {
                             Ok(s) => names.push(s),
-                            Err(_) => return i.report("fmi2SetDebugLogging", "category is not UTF-8"),
+                            Err(_) => return status(i.report("fmi2SetDebugLogging", "category is not UTF-8")),
                         }
                     }
                     imp::set_debug_logging(i, on != 0, &names)
@@ -143,10 +133,10 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
                 with_instance::<M>(c, "fmi2SerializedFMUstateSize", F::FmuState, |i| {
                     if let Err(s) = imp::require_serialize(i, "fmi2SerializedFMUstateSize") {
-                        return s;
+                        return status(s);
                     }
                     if size.is_null() {
-                        return i.null_argument("fmi2SerializedFMUstateSize");
+                        return status(i.null_argument("fmi2SerializedFMUstateSize"));
                     }
                     // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
                     match unsafe { imp::serialize::<M>(s) } {
@@ -155,7 +145,7 @@ macro_rules! export_fmi2 {
                             unsafe { *size = b.len() };
                             OK
                         }
-                        Err(e) => i.report("fmi2SerializedFMUstateSize", &e),
+                        Err(e) => status(i.report("fmi2SerializedFMUstateSize", &e)),
                     }
                 })
             }
@@ -164,7 +154,7 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
                 with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| {
                     if let Err(s) = imp::require_serialize(i, "fmi2SerializeFMUstate") {
-                        return s;
+                        return status(s);
                     }
                     // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
                     match unsafe { imp::serialize::<M>(s) } {
@@ -173,8 +163,8 @@ macro_rules! export_fmi2 {
                         unsafe { std::ptr::copy_nonoverlapping(b.as_ptr() as *const fmi2Byte, buf, b.len()) };
                         OK
                     }
-                    Ok(b) => i.report("fmi2SerializeFMUstate", &format!("buffer of {size} bytes is too small: {} needed", b.len())),
-                    Err(e) => i.report("fmi2SerializeFMUstate", &e),
+                    Ok(b) => status(i.report("fmi2SerializeFMUstate", &format!("buffer of {size} bytes is too small: {} needed", b.len()))),
+                    Err(e) => status(i.report("fmi2SerializeFMUstate", &e)),
                 }})
             }
 
@@ -182,12 +172,12 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
                 with_instance::<M>(c, "fmi2DeSerializeFMUstate", F::FmuState, |i| {
                     if let Err(s) = imp::require_serialize(i, "fmi2DeSerializeFMUstate") {
-                        return s;
+                        return status(s);
                     }
                     // SAFETY: `buf` holds `size` bytes (size = 0 may be NULL), as fmi2DeSerializeFMUstate defines.
-                    let Some(bytes) = (unsafe { imp::slice(buf as *const u8, size) }) else { return i.null_argument("fmi2DeSerializeFMUstate") };
+                    let Some(bytes) = (unsafe { imp::slice(buf as *const u8, size) }) else { return status(i.null_argument("fmi2DeSerializeFMUstate")) };
                     if s.is_null() {
-                        return i.null_argument("fmi2DeSerializeFMUstate");
+                        return status(i.null_argument("fmi2DeSerializeFMUstate"));
                     }
                     match imp::deserialize::<M>(bytes) {
                         Ok(saved) => {
@@ -195,7 +185,7 @@ macro_rules! export_fmi2 {
                             unsafe { *s = i.own_state(saved) };
                             OK
                         }
-                        Err(e) => i.report("fmi2DeSerializeFMUstate", &e),
+                        Err(e) => status(i.report("fmi2DeSerializeFMUstate", &e)),
                     }
                 })
             }
@@ -259,7 +249,7 @@ macro_rules! export_fmi2 {
                         unsafe { *v = OK };
                         OK
                     }
-                    Ok(_) => i.null_argument("fmi2GetStatus"),
+                    Ok(_) => status(i.null_argument("fmi2GetStatus")),
                     Err(s) => s,
                 })
             }
@@ -269,15 +259,14 @@ macro_rules! export_fmi2 {
                 // SAFETY: `v` is NULL or points to the importer's fmi2Real; as_mut turns NULL into None.
                 with_instance::<M>(c, "fmi2GetRealStatus", F::GetStatus, |i| match unsafe { v.as_mut() } {
                     Some(v) => imp::get_real_status(i, k, v),
-                    None => i.null_argument("fmi2GetRealStatus"),
+                    None => status(i.null_argument("fmi2GetRealStatus")),
                 })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _k: fmi2StatusKind, _v: *mut fmi2Integer) -> fmi2Status {
                 with_instance::<M>(c, "fmi2GetIntegerStatus", F::GetStatus, |i| {
-                    i.log(imp::DISCARD, "logStatusDiscard", "fmi2GetIntegerStatus: no integer status is provided");
-                    imp::DISCARD
+                    status(i.discard("fmi2GetIntegerStatus: no integer status is provided"))
                 })
             }
 
@@ -289,7 +278,7 @@ macro_rules! export_fmi2 {
                         unsafe { *v = b as fmi2Boolean };
                         OK
                     }
-                    Ok(_) => i.null_argument("fmi2GetBooleanStatus"),
+                    Ok(_) => status(i.null_argument("fmi2GetBooleanStatus")),
                     Err(s) => s,
                 })
             }
@@ -297,8 +286,7 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _k: fmi2StatusKind, _v: *mut fmi2String) -> fmi2Status {
                 with_instance::<M>(c, "fmi2GetStringStatus", F::GetStatus, |i| {
-                    i.log(imp::DISCARD, "logStatusDiscard", "fmi2GetStringStatus: no pending step, no status text");
-                    imp::DISCARD
+                    status(i.discard("fmi2GetStringStatus: no pending step, no status text"))
                 })
             }
 
@@ -376,7 +364,7 @@ macro_rules! __fmi2_getter {
             // SAFETY: `vr` and `out` point to `n` elements each, as the standard defines; slice refuses NULL with n > 0, and the importer's arrays do not alias.
             with_instance::<M>(c, stringify!($fname), F::Get, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice_mut(out, n) }) {
                 (Some(vr), Some(out)) => imp::$imp(i, vr, out),
-                _ => i.null_argument(stringify!($fname)),
+                _ => status(i.null_argument(stringify!($fname))),
             })
         }
     };
@@ -391,7 +379,7 @@ macro_rules! __fmi2_setter {
             // SAFETY: `vr` and `val` point to `n` elements each, as the standard defines; slice refuses NULL with n > 0.
             with_instance::<M>(c, stringify!($fname), F::Set, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice(val, n) }) {
                 (Some(vr), Some(val)) => imp::$imp(i, vr, val),
-                _ => i.null_argument(stringify!($fname)),
+                _ => status(i.null_argument(stringify!($fname))),
             })
         }
     };

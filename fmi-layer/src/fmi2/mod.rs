@@ -9,7 +9,7 @@ pub mod xml;
 pub use fmi_sys::fmi2 as sys;
 
 use crate::model::CoSimulation;
-use crate::table::{Start, Value, Variable};
+use crate::table::Value;
 
 /// modelDescription.xml of a model.
 pub fn model_description<M: CoSimulation>() -> String {
@@ -19,19 +19,5 @@ pub fn model_description<M: CoSimulation>() -> String {
 /// modelDescription.xml with other start values for some parameters and inputs (a case FMU of a
 /// cross-check tree); `start_file::render` of the same pairs is the file the binary reads.
 pub fn model_description_with<M: CoSimulation>(overrides: &[(&str, Value)]) -> Result<String, String> {
-    let table = M::table();
-    let text = crate::start_file::render(overrides);
-    let parsed = crate::start_file::parse(table, &text, &|t| crate::enum_items::<M>(t))?;
-    let mut vars: Vec<Variable> = table.vars().to_vec();
-    for (i, v) in parsed {
-        vars[i].start = match v {
-            Value::Real(x) => Start::Real(x),
-            Value::Integer(x) => Start::Integer(x),
-            Value::Boolean(x) => Start::Boolean(x),
-            // The table's rows hold 'static strings: an override lives as long as the process (a
-            // packing tool's, which writes a few such descriptions and exits).
-            Value::String(s) => Start::String(Box::leak(s.clone().into_boxed_str())),
-        };
-    }
-    Ok(xml::model_description(M::info(), &vars))
+    Ok(xml::model_description(M::info(), &crate::start_file::rows_with::<M>(overrides)?))
 }

@@ -1,18 +1,7 @@
 //! The FMI 2.0 Co-Simulation state machine (standard §4.2.4): in which states each function may
 //! be called. A call in any other state is refused with "illegal call sequence" and changes nothing.
 
-use serde::{Deserialize, Serialize};
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    /// "slaveInitialized" / step complete: ready for fmi2DoStep.
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
+pub use crate::instance::State;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Function {

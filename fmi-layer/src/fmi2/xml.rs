@@ -4,6 +4,7 @@ use std::fmt::Write;
 
 use crate::model::ModelInfo;
 use crate::table::{esc, num, Causality, Start, VarType, Variability, Variable};
+use crate::xml_parts;
 
 /// modelDescription.xml for FMI 2.0 Co-Simulation.
 pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
@@ -28,22 +29,7 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
         caps.get_set_state,
         caps.get_set_state && caps.serialize_state
     );
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for u in info.units {
-        let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(u.name));
-        let mut base = String::new();
-        for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-            if e != 0 {
-                let _ = write!(base, r#" {k}="{e}""#);
-            }
-        }
-        let _ = writeln!(w, "      <BaseUnit{base}/>");
-        for (name, factor) in u.display {
-            let _ = writeln!(w, r#"      <DisplayUnit name="{}" factor="{}"/>"#, esc(name), num(*factor));
-        }
-        let _ = writeln!(w, "    </Unit>");
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
+    xml_parts::unit_definitions(w, info);
     if !info.enum_types.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");
         for e in info.enum_types {
@@ -57,13 +43,7 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
         }
         let _ = writeln!(w, "  </TypeDefinitions>");
     }
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, desc) in info.log_categories {
-        let _ = writeln!(w, r#"    <Category name="{}" description="{}"/>"#, esc(name), esc(desc));
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let (start, stop, step) = info.default_experiment;
-    let _ = writeln!(w, r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#, num(start), num(stop), num(step));
+    xml_parts::log_categories_and_experiment(w, info);
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in vars.iter().enumerate() {
         let caus = match v.causality {

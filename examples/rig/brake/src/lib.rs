@@ -148,6 +148,11 @@ pub fn model_description() -> String {
     fmi_layer::fmi2::model_description::<BrakeFmu>()
 }
 
+/// modelDescription.xml of the FMI 3.0 FMU (the same binary).
+pub fn model_description_fmi3() -> String {
+    fmi_layer::fmi3::model_description::<BrakeFmu>()
+}
+
 /// documentation/index.html of Brake.fmu.
 pub fn documentation() -> String {
     fmi_layer::documentation::<BrakeFmu>(
@@ -159,4 +164,4 @@ pub fn documentation() -> String {
 }
 
 #[cfg(feature = "fmi-export")]
-fmi_layer::export_fmi2!(crate::BrakeFmu);
+fmi_layer::export_fmu!(crate::BrakeFmu);

@@ -244,6 +244,11 @@ pub fn model_description() -> String {
     fmi_layer::fmi2::model_description::<MotorFmu>()
 }
 
+/// modelDescription.xml of the FMI 3.0 FMU (the same binary).
+pub fn model_description_fmi3() -> String {
+    fmi_layer::fmi3::model_description::<MotorFmu>()
+}
+
 /// documentation/index.html of Motor.fmu.
 pub fn documentation() -> String {
     fmi_layer::documentation::<MotorFmu>(
@@ -255,4 +260,4 @@ pub fn documentation() -> String {
 }
 
 #[cfg(feature = "fmi-export")]
-fmi_layer::export_fmi2!(crate::MotorFmu);
+fmi_layer::export_fmu!(crate::MotorFmu);

@@ -1,17 +1,17 @@
-//! One FMU instance and the behaviour of every FMI 2.0 function on it, generic over the model.
-//! The C ABI wrappers in `exports` only convert pointers; every rule lives here: the guards and
-//! logging in this file, the lifecycle in `lifecycle`, get/set in `values`, FMU states in
-//! `fmu_state`.
+//! One FMU instance and the behaviour of every FMI function on it, generic over the model and
+//! version-neutral: FMI 2.0 (`crate::fmi2`) and FMI 3.0 (`crate::fmi3`) wrap the same rules.
+//! Their C ABI wrappers only convert pointers and types and pass the function's name; every rule
+//! lives here: the guards and logging in this file, the lifecycle in `lifecycle`, get/set in
+//! `values`, FMU states in `fmu_state`.
 //!
 //! Rules that hold throughout:
 //! - a call in a state the standard does not allow is refused with "illegal call sequence";
 //! - a refused call (bad value, bad state, bad argument) changes nothing, so the instance stays
 //!   usable;
-//! - a panic never crosses the C boundary: it is caught, logged, and returned as fmi2Error.
+//! - a panic never crosses the C boundary: it is caught, logged, and returned as an error.
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
 
-use fmi_sys::fmi2::*;
 use serde::{Deserialize, Serialize};
 
 mod fmu_state;
@@ -22,21 +22,59 @@ pub use fmu_state::*;
 pub use lifecycle::*;
 pub use values::*;
 
-use super::state_machine::{Function, State};
 use crate::model::CoSimulation;
 use crate::table::{Causality, Value, Values};
 
-pub const OK: fmi2Status = fmi2Status_fmi2OK;
-pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
-pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
+/// A function's outcome. The numbers are those of fmi2Status and fmi3Status alike (OK 0,
+/// Warning 1, Discard 2, Error 3), so each version converts with `as`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(i32)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+}
 
-type Logger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+/// The states of both standards' Co-Simulation state machines that this layer reaches. Each
+/// version's `state_machine` says which functions each allows. The variants' order is that of
+/// serialised states: add new ones at the end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    /// FMI 2.0's "slaveInitialized" / step complete, FMI 3.0's Step Mode: ready for a step.
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    /// FMI 3.0's Configuration Mode: structural parameters may change.
+    ConfigurationMode,
+}
+
+/// Where log lines go: the importer's logger, behind each version's callback type.
+pub trait Sink {
+    fn emit(&self, status: Status, category: &CStr, message: &CStr);
+}
+
+/// What the versions' standards differ on, for the rules that live here.
+#[derive(Clone, Copy, Debug)]
+pub struct Rules {
+    /// The table's arrays (`CoSimulation::arrays`) are variables: FMI 3.0. FMI 2.0 has none, and
+    /// refuses their value references as unknown.
+    pub arrays: bool,
+    /// Parameters that size an array (structural parameters) may be set in Initialization Mode
+    /// too. FMI 2.0 knows no structural parameters, so there they are parameters like any other;
+    /// FMI 3.0 allows them only in Instantiated and Configuration Mode.
+    pub structural_in_initialization: bool,
+    /// The value reference of the independent variable, time, which FMI 3.0 declares and lets
+    /// importers read (never set). FMI 2.0 has none.
+    pub time: Option<u32>,
+}
 
 pub struct Instance<M: CoSimulation> {
-    name: CString,
-    logger: Logger,
-    env: fmi2ComponentEnvironment,
+    sink: Box<dyn Sink>,
+    rules: Rules,
     logging_on: bool,
     /// Enabled flag per category of `ModelInfo::log_categories`.
     categories: Vec<bool>,
@@ -50,9 +88,9 @@ pub struct Instance<M: CoSimulation> {
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
-    /// The FMU's resources folder, as fmi2Instantiate gave it.
+    /// The FMU's resources folder, as the instantiate function gave it.
     resources: Option<std::path::PathBuf>,
-    /// Strings handed out by fmi2GetString stay valid until the next call.
+    /// Strings handed out by the string getter stay valid until the next call.
     strings: Vec<CString>,
     /// FMU states this instance handed out and the importer has not freed: the FMU owns them and
     /// frees them with the instance.
@@ -93,27 +131,36 @@ impl<M: CoSimulation> Instance<M> {
     /// Log through the importer's logger: the category is never NULL, the environment is handed
     /// back as given, and the text goes through "%s". Errors and warnings are always delivered;
     /// other categories only while debug logging is on for them.
-    pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
+    pub fn log(&self, status: Status, category: &str, message: &str) {
         let infos = M::info().log_categories;
         let idx = infos.iter().position(|c| c.0 == category);
-        let always = status == ERROR || status == WARNING;
+        let always = status == Status::Error || status == Status::Warning;
         let enabled = self.logging_on && idx.is_some_and(|i| self.categories[i]);
         if !(always || enabled) {
             return;
         }
         let cat = CString::new(category).unwrap_or_else(|_| c"logAll".to_owned());
         let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        // SAFETY: the importer's logger, with NUL-terminated strings that outlive the call.
-        unsafe { (self.logger)(self.env, self.name.as_ptr(), status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr()) };
+        self.sink.emit(status, &cat, &msg);
     }
 
-    fn error(&self, message: &str) -> fmi2Status {
-        self.log(ERROR, "logStatusError", message);
-        ERROR
+    pub fn error(&self, message: &str) -> Status {
+        self.log(Status::Error, "logStatusError", message);
+        Status::Error
+    }
+
+    pub fn discard(&self, message: &str) -> Status {
+        self.log(Status::Discard, "logStatusDiscard", message);
+        Status::Discard
     }
 
     fn info(&self, message: &str) {
-        self.log(OK, "logAll", message);
+        self.log(Status::Ok, "logAll", message);
+    }
+
+    /// The FMI state.
+    pub fn state(&self) -> State {
+        self.state
     }
 
     /// Build or refresh the model from the current parameters when they changed.
@@ -132,29 +179,33 @@ impl<M: CoSimulation> Instance<M> {
     }
 }
 
-/// Run `f` on the instance if `function` is allowed in its state; catch any panic.
+/// Run `f` on the instance if `allowed` is among its state's functions; catch any panic. A
+/// refusal or a panic is logged and gives `error`, each version's error status.
 ///
 /// # Safety
-/// `c` is NULL or a component returned by `instantiate::<M>` and not yet freed.
-pub unsafe fn with_instance<M: CoSimulation>(
-    c: fmi2Component,
+/// `c` is NULL or an instance returned by `into_raw::<M>` and not yet freed.
+pub unsafe fn with<M: CoSimulation, T>(
+    c: *mut c_void,
     name: &str,
-    function: Function,
-    f: impl FnOnce(&mut Instance<M>) -> fmi2Status,
-) -> fmi2Status {
+    allowed: &[State],
+    error: T,
+    f: impl FnOnce(&mut Instance<M>) -> T,
+) -> T {
     if c.is_null() {
-        return ERROR;
+        return error;
     }
-    // SAFETY: a non-null component is one this library returned from fmi2Instantiate.
+    // SAFETY: a non-null instance pointer is one this library returned from its instantiate function.
     let inst = unsafe { &mut *(c as *mut Instance<M>) };
-    if !function.is_allowed_in(inst.state) {
-        return inst.error(&format!("{name}: illegal call sequence: not allowed in state {:?}", inst.state));
+    if !allowed.contains(&inst.state) {
+        inst.error(&format!("{name}: illegal call sequence: not allowed in state {:?}", inst.state));
+        return error;
     }
     match crate::panic::catch(|| f(&mut *inst)) {
         Ok(s) => s,
         Err(what) => {
             inst.state = State::Error;
-            inst.error(&format!("{name}: internal error (caught panic: {what}); reset or free the instance"))
+            inst.error(&format!("{name}: internal error (caught panic: {what}); reset or free the instance"));
+            error
         }
     }
 }
@@ -164,7 +215,16 @@ pub fn guarded<T>(fallback: T, f: impl FnOnce() -> T) -> T {
     crate::panic::catch(f).unwrap_or(fallback)
 }
 
-unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
+/// "fmi2" or "fmi3" from a function's name, for messages that name another function.
+pub fn version_prefix(func: &str) -> &str {
+    func.get(..4).filter(|p| p.starts_with("fmi")).unwrap_or("fmi")
+}
+
+/// A C string as UTF-8; None for NULL or invalid UTF-8.
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string.
+pub unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         None
     } else {
@@ -202,20 +262,20 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 }
 
 impl<M: CoSimulation> Instance<M> {
-    pub fn null_argument(&self, func: &str) -> fmi2Status {
+    pub fn null_argument(&self, func: &str) -> Status {
         self.error(&format!("{func}: NULL array with a non-zero count"))
     }
     /// A new state of this instance: it owns it, and frees it with itself at the latest.
-    pub fn own_state(&mut self, saved: Saved<M::Snapshot>) -> fmi2FMUstate {
+    pub fn own_state(&mut self, saved: Saved<M::Snapshot>) -> *mut c_void {
         let p = Box::into_raw(Box::new(saved));
         self.states.push(p as usize);
-        p as fmi2FMUstate
+        p as *mut c_void
     }
-    pub fn report(&self, func: &str, e: &str) -> fmi2Status {
+    pub fn report(&self, func: &str, e: &str) -> Status {
         self.error(&format!("{func}: {e}"))
     }
     /// Refuse a call that the model's declared capabilities exclude (`capable` false).
-    pub fn require(&self, func: &str, capable: bool, flag: &str) -> Result<(), fmi2Status> {
+    pub fn require(&self, func: &str, capable: bool, flag: &str) -> Result<(), Status> {
         if capable {
             Ok(())
         } else {

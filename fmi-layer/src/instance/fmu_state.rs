@@ -2,20 +2,20 @@
 //! with the model's magic and the interface GUID (`crate::state`). Every state is checked against
 //! the table before anything is restored: bytes may be corrupt or crafted.
 
-use fmi_sys::fmi2::*;
+use std::ffi::c_void;
 
-use super::{parameter_values, settable_values, Instance, Saved, OK};
+use super::{parameter_values, settable_values, Instance, Saved, Status};
 use crate::model::CoSimulation;
 use crate::table::{Causality, Value, VarType};
 
 /// # Safety
-/// `out` is NULL or points to an fmi2FMUstate slot holding NULL or a state of this instance.
-pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut fmi2FMUstate) -> fmi2Status {
-    if let Err(s) = inst.require("fmi2GetFMUstate", M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
+/// `out` is NULL or points to an FMU state slot holding NULL or a state of this instance.
+pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, func: &str, out: *mut *mut c_void) -> Status {
+    if let Err(s) = inst.require(func, M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
         return s;
     }
     if out.is_null() {
-        return inst.error("fmi2GetFMUstate: FMUstate pointer is NULL");
+        return inst.error(&format!("{func}: FMUstate pointer is NULL"));
     }
     let saved = Saved {
         state: inst.state,
@@ -25,7 +25,7 @@ pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut f
         stop_time: inst.stop_time,
         model: inst.model.as_ref().map(|m| m.snapshot()),
     };
-    // SAFETY: `out` points to the importer's fmi2FMUstate slot.
+    // SAFETY: `out` points to the importer's FMU state slot.
     unsafe {
         if (*out).is_null() {
             *out = inst.own_state(saved);
@@ -34,24 +34,24 @@ pub unsafe fn get_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, out: *mut f
             *((*out) as *mut Saved<M::Snapshot>) = saved;
         }
     }
-    OK
+    Status::Ok
 }
 
 /// # Safety
 /// `s` is NULL or a state returned by `get_fmu_state` or `deserialize` for this model, not freed.
-pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUstate) -> fmi2Status {
-    if let Err(s) = inst.require("fmi2SetFMUstate", M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
+pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, func: &str, s: *mut c_void) -> Status {
+    if let Err(s) = inst.require(func, M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
         return s;
     }
     if s.is_null() {
-        return inst.error("fmi2SetFMUstate: FMUstate is NULL");
+        return inst.error(&format!("{func}: FMUstate is NULL"));
     }
     // SAFETY: `s` is non-NULL (checked above) and a state this library allocated for this or
     // another live instance of this FMU and not freed (masters may hand one instance's state to
     // another).
     let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
     if let Err(e) = check_saved::<M>(&saved) {
-        return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+        return inst.error(&format!("{func}: {e}; nothing was restored"));
     }
     match &saved.model {
         // A state taken before the model existed restores exactly that: no model, so the next
@@ -69,15 +69,15 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
             let reuse = inst.model.is_some() && inst.built_from.as_ref() == Some(&params);
             if reuse {
                 if let Err(e) = inst.model.as_mut().map_or(Ok(()), |m| m.restore(snap)) {
-                    return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+                    return inst.error(&format!("{func}: {e}; nothing was restored"));
                 }
             } else {
                 let mut model = match M::build_in(&saved.values, inst.resources.as_deref()) {
                     Ok(m) => m,
-                    Err(e) => return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored")),
+                    Err(e) => return inst.error(&format!("{func}: {e}; nothing was restored")),
                 };
                 if let Err(e) = model.restore(snap) {
-                    return inst.error(&format!("fmi2SetFMUstate: {e}; nothing was restored"));
+                    return inst.error(&format!("{func}: {e}; nothing was restored"));
                 }
                 inst.model = Some(model);
                 inst.built_from = Some(params);
@@ -93,36 +93,36 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: fmi2FMUs
     inst.time = saved.time;
     inst.start_time = saved.start_time;
     inst.stop_time = saved.stop_time;
-    OK
+    Status::Ok
 }
 
 /// # Safety
 /// `s` is NULL or points to a slot holding NULL or a state of this model.
-pub unsafe fn free_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, s: *mut fmi2FMUstate) -> fmi2Status {
-    if let Err(s) = inst.require("fmi2FreeFMUstate", M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
+pub unsafe fn free_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, func: &str, s: *mut *mut c_void) -> Status {
+    if let Err(s) = inst.require(func, M::info().capabilities.get_set_state, "canGetAndSetFMUstate") {
         return s;
     }
     if s.is_null() {
-        return OK;
+        return Status::Ok;
     }
     // SAFETY: the importer's slot; a non-NULL entry is a state of this instance, freed once.
     unsafe {
         if !(*s).is_null() {
             let p = *s as usize;
             let Some(k) = inst.states.iter().position(|&q| q == p) else {
-                return inst.error("fmi2FreeFMUstate: not a state of this instance (or freed already)");
+                return inst.error(&format!("{func}: not a state of this instance (or freed already)"));
             };
             inst.states.swap_remove(k);
             drop(Box::from_raw(p as *mut Saved<M::Snapshot>));
             *s = std::ptr::null_mut();
         }
     }
-    OK
+    Status::Ok
 }
 
 /// # Safety
 /// `s` is NULL or a state of this model, not freed.
-pub unsafe fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, String> {
+pub unsafe fn serialize<M: CoSimulation>(s: *mut c_void) -> Result<Vec<u8>, String> {
     if s.is_null() {
         return Err("FMUstate is NULL".into());
     }
@@ -136,6 +136,10 @@ pub unsafe fn serialize<M: CoSimulation>(s: fmi2FMUstate) -> Result<Vec<u8>, Str
 /// against themselves, before anything is restored.
 fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String> {
     let table = M::table();
+    // No state is taken in Configuration Mode (neither version allows it there).
+    if saved.state == super::State::ConfigurationMode {
+        return Err("the state's FMI state is Configuration Mode, where no state is taken".into());
+    }
     if saved.values.0.len() != table.vars().len() {
         return Err(format!("the state holds {} values, the FMU has {} variables", saved.values.0.len(), table.vars().len()));
     }
@@ -175,7 +179,7 @@ pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, 
 }
 
 /// Refuse the serialisation calls of a model that does not declare canSerializeFMUstate.
-pub fn require_serialize<M: CoSimulation>(inst: &Instance<M>, func: &str) -> Result<(), fmi2Status> {
+pub fn require_serialize<M: CoSimulation>(inst: &Instance<M>, func: &str) -> Result<(), Status> {
     let caps = M::info().capabilities;
     inst.require(func, caps.get_set_state && caps.serialize_state, "canSerializeFMUstate")
 }
