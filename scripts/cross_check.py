@@ -13,6 +13,9 @@ It writes, for every case of CASES:
         ReadMe.md, LICENSE.txt
     results/2.0/cs/linux64/<importer>/<importer version>/GearDyn/<version>/<Case>/
         <Case>_out.csv, passed   for the importers FMPy, fmi-rs and the C harness
+    fmus/3.0/cs/x86_64-linux/GearDyn/<version>/<Case>/ and results/3.0/cs/x86_64-linux/FMPy/...
+        the same case as an FMI 3.0 FMU (the same binary), whose fmpy result must be the bytes of
+        the FMI 2.0 one
 and, for each other platform whose binary GearDyn.fmu carries and this machine can run (win64
 under Wine, aarch64-linux under qemu-user: scripts/c_harness.py), the same case folder under
 fmus/2.0/cs/<platform>/ and the C harness's result under results/2.0/cs/<platform>/, which must
@@ -111,11 +114,11 @@ def read_csv(path):
     return np.genfromtxt(path, delimiter=",", names=True, deletechars="")
 
 
-def pack_case(fmu_out, start_values):
+def pack_case(fmu_out, start_values, fmi3=False):
     start_file = fmu_out.with_suffix(".start_values.txt")
     start_file.write_text("".join(f"{k} = {value_text(v)}\n" for k, v in start_values.items()))
-    subprocess.run([str(ROOT / "target" / "release" / "fmu-build"), "--case-fmu", str(fmu_out), "--start-values", str(start_file)],
-                   cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([str(ROOT / "target" / "release" / "fmu-build"), "--case-fmu", str(fmu_out), "--start-values", str(start_file)]
+                   + (["--fmi3"] if fmi3 else []), cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
     start_file.unlink()
 
 
@@ -277,6 +280,25 @@ def build_tree(out, update_references=False, quiet=False):
             problem = validate(res, ref)
             (res_dir / ("passed" if problem is None else "failed")).write_text(problem or "")
             say(f"{case}: {importer} {iv}: {'passed' if problem is None else 'FAILED: ' + problem}")
+        # FMI 3.0: the same case as an FMI 3.0 FMU (the same binary); fmpy's run of it must be the
+        # bytes of its run of the 2.0 FMU.
+        c3_dir = out / "fmus" / "3.0" / "cs" / "x86_64-linux" / "GearDyn" / v / case
+        c3_dir.mkdir(parents=True)
+        fmu3 = c3_dir / f"{case}.fmu"
+        pack_case(fmu3, start, fmi3=True)
+        for f in case_dir.iterdir():
+            if f.suffix != ".fmu":
+                shutil.copyfile(f, c3_dir / f.name)
+        res_dir = out / "results" / "3.0" / "cs" / "x86_64-linux" / "FMPy" / fmpy.__version__ / "GearDyn" / v / case
+        res_dir.mkdir(parents=True)
+        res = res_dir / f"{case}_out.csv"
+        write_csv(res, *run_fmpy(fmu3, inputs))
+        problem = validate(res, c3_dir / f"{case}_ref.csv")
+        fmpy2 = out / "results" / "2.0" / "cs" / "linux64" / "FMPy" / fmpy.__version__ / "GearDyn" / v / case / f"{case}_out.csv"
+        if problem is None and res.read_bytes() != fmpy2.read_bytes():
+            problem = f"the FMI 3.0 run differs from the FMI 2.0 run (largest deviation {largest_deviation(fmpy2, res)})"
+        (res_dir / ("passed" if problem is None else "failed")).write_text(problem or "")
+        say(f"{case}: FMPy {fmpy.__version__}, FMI 3.0: {'passed, byte-identical to FMI 2.0' if problem is None else 'FAILED: ' + problem}")
         for platform in others:
             # The same case FMU (every platform's binary in it) and reference, and the harness's
             # result on that platform, which must be linux64's bytes.

@@ -161,3 +161,55 @@ fn py_hex(x: f64) -> String {
     let frac = if frac.is_empty() { "0" } else { frac };
     format!("{sign}0x{lead}.{frac}p{}{e}", if e >= 0 { "+" } else { "" })
 }
+
+/// The same run as `with_fmi_rs` through fmi-rs's FMI 3.0 import of GearDyn3.fmu, and at the end
+/// sa.waveform and sa.rms.
+fn with_fmi_rs_fmi3(fmu: &PathBuf) -> (Vec<[f64; 3]>, Vec<f64>, f64) {
+    use fmi::fmi3::import::Fmi3Import;
+    use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
+    let imp: Fmi3Import = import::from_path(fmu).expect("fmi-rs imports GearDyn3.fmu");
+    let mut cs = imp.instantiate_cs("fmi-rs", false, false, false, false, &[]).expect("instantiate");
+    let t = <geardyn::fmu::GearDynFmu as geardyn::fmi_layer::CoSimulation>::table();
+    let vr = |n: &str| t.vars()[t.index(n)].vr;
+    cs.enter_initialization_mode(None, 0.0, None).unwrap();
+    cs.set_int32(&[vr("seed")], &[3]).unwrap();
+    cs.set_float64(&[vr("fault.diameter"), vr("brake.torque")], &[1.5e-3, 12.0]).unwrap();
+    cs.exit_initialization_mode().unwrap();
+    let mut out = Vec::with_capacity(STEPS);
+    let mut time = 0.0;
+    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+    for k in 0..STEPS {
+        if k == STEPS / 2 {
+            cs.set_float64(&[vr("motor.speed")], &[2.0 * std::f64::consts::PI * 42.0]).unwrap();
+        }
+        cs.do_step(time, H, true, &mut event, &mut terminate, &mut early, &mut last).unwrap();
+        assert!(!event && !terminate && !early, "step {k}: no event, no termination, no early return");
+        time += H;
+        assert_eq!(last, time, "lastSuccessfulTime is the step's end");
+        let mut v = [0.0; 3];
+        cs.get_float64(&vrs(), &mut v).unwrap();
+        out.push(v);
+    }
+    let points = 1024;
+    let mut waveform = vec![0.0; points];
+    cs.get_float64(&[300], &mut waveform).unwrap();
+    let mut rms = [0.0];
+    cs.get_float64(&[vr("sa.rms")], &mut rms).unwrap();
+    cs.terminate().unwrap();
+    (out, waveform, rms[0])
+}
+
+#[test]
+#[ignore = "needs target/fmu/GearDyn3.fmu: run ./test.sh"]
+fn fmi_rs_runs_the_fmi3_fmu_as_the_fmi2_one_bit_for_bit() {
+    let (fmu2, fmu3) = (root().join("target/fmu/GearDyn.fmu"), root().join("target/fmu/GearDyn3.fmu"));
+    assert!(fmu3.exists(), "{} is missing: cargo run --release -p fmu-build", fmu3.display());
+    let (a, (b, waveform, rms)) = (with_fmi_rs(&fmu2), with_fmi_rs_fmi3(&fmu3));
+    assert_eq!(b.len(), STEPS);
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "step {k}: FMI 2.0 {x:?} vs FMI 3.0 {y:?}");
+    }
+    // 16 ms hold no whole gear revolution after the SA's settling: the waveform is still zeros,
+    // like sa.rms.
+    assert!(waveform.iter().all(|&w| w == 0.0) && rms == 0.0, "rms {rms}");
+}

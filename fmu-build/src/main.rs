@@ -14,7 +14,11 @@
 //! modelDescription.xml and ship as resources/start_values.txt, which the binary applies at
 //! fmi2Instantiate (the cross-check tree, scripts/cross_check.py). `--resource FILE` (repeatable)
 //! adds a file to the case FMU's resources/, e.g. a measured gear that a start value names
-//! (`gear.measured_file = my_gear.csv`: relative names are looked up there).
+//! (`gear.measured_file = my_gear.csv`: relative names are looked up there). `--fmi3` packs the
+//! case as an FMI 3.0 FMU (GearDyn3.fmu's description, the binaries under FMI 3.0's folders).
+//!
+//! Each model is packed twice from one binary, which exports both `fmi2*` and `fmi3*`:
+//! `<Model>.fmu` (FMI 2.0) and `<Model>3.fmu` (FMI 3.0).
 
 use std::collections::HashSet;
 use std::io::Write;
@@ -306,7 +310,7 @@ fn run(platforms: &[Platform]) -> Result<PathBuf, String> {
 fn pack_rig(out_dir: &Path) -> Result<PathBuf, String> {
     let rig = root().join("examples").join("rig");
     let gearbox = out_dir.join("GearDyn_rig.fmu");
-    case_fmu(&gearbox, &rig.join("GearDyn_rig_start_values.txt"), &[])?;
+    case_fmu(&gearbox, &rig.join("GearDyn_rig_start_values.txt"), &[], false)?;
     let ssd = std::fs::read(rig.join("SystemStructure.ssd")).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
     let path = rig.join("rig.ssp");
     let fmus: Vec<(&str, Vec<u8>)> = ["Motor.fmu", "Brake.fmu", "GearDyn_rig.fmu"]
@@ -319,15 +323,20 @@ fn pack_rig(out_dir: &Path) -> Result<PathBuf, String> {
     Ok(path)
 }
 
-/// A case FMU: the same binary with other start values (see the module comment).
-fn case_fmu(out: &Path, start_values: &Path, resource_files: &[PathBuf]) -> Result<PathBuf, String> {
+/// A case FMU: the same binary with other start values (see the module comment); with `fmi3`, an
+/// FMI 3.0 FMU (its description and binary folders), else FMI 2.0.
+fn case_fmu(out: &Path, start_values: &Path, resource_files: &[PathBuf], fmi3: bool) -> Result<PathBuf, String> {
     use geardyn::fmi_layer::{start_file, CoSimulation};
     use geardyn::fmu::GearDynFmu;
     let text = std::fs::read_to_string(start_values).map_err(|e| format!("{}: {e}", start_values.display()))?;
     let table = GearDynFmu::table();
     let parsed = start_file::parse(table, &text, &|t| geardyn::fmi_layer::enum_items::<GearDynFmu>(t))?;
     let pairs: Vec<(&str, geardyn::fmi_layer::Value)> = parsed.into_iter().map(|(i, v)| (table.vars()[i].name, v)).collect();
-    let xml = geardyn::fmi_layer::fmi2::model_description_with::<GearDynFmu>(&pairs)?;
+    let xml = if fmi3 {
+        geardyn::fmi_layer::fmi3::model_description_with::<GearDynFmu>(&pairs)?
+    } else {
+        geardyn::fmi_layer::fmi2::model_description_with::<GearDynFmu>(&pairs)?
+    };
     // The very binaries of GearDyn.fmu, every platform's, so every case runs the code the main
     // FMU ships.
     let main = target_dir().join("fmu").join("GearDyn.fmu");
@@ -341,6 +350,9 @@ fn case_fmu(out: &Path, start_values: &Path, resource_files: &[PathBuf]) -> Resu
         binaries.push((name["binaries/".len()..].to_string(), bytes));
     }
     binaries.sort();
+    if fmi3 {
+        binaries = fmi3_binaries(&binaries);
+    }
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     }
@@ -383,7 +395,7 @@ fn main() {
     let result = match (arg("--case-fmu"), arg("--start-values")) {
         (Some(out), Some(sv)) => {
             let resources: Vec<PathBuf> = args.windows(2).filter(|w| w[0] == "--resource").map(|w| PathBuf::from(&w[1])).collect();
-            case_fmu(&out, &sv, &resources)
+            case_fmu(&out, &sv, &resources, args.iter().any(|a| a == "--fmi3"))
         }
         (None, None) => match arg("--platforms") {
             Some(list) => Platform::parse(&list.to_string_lossy()).and_then(|p| run(&p)),

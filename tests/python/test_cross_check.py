@@ -36,8 +36,9 @@ def result_dirs(out, case):
 def test_the_tree_passes_validate_vendor_repo(tree):
     out, fmus, results, problems = tree
     assert problems == []
-    # linux64's cases with three importers, and each emulated platform's with the C harness.
-    assert (fmus, results) == (len(CASES) * (1 + len(xc.EMULATED)), len(CASES) * (3 + len(xc.EMULATED)))
+    # linux64's cases with three importers, each emulated platform's with the C harness, and the
+    # FMI 3.0 cases with fmpy.
+    assert (fmus, results) == (len(CASES) * (2 + len(xc.EMULATED)), len(CASES) * (4 + len(xc.EMULATED)))
     for case in CASES:
         d = case_dir(out, case)
         for name in [f"{case}.fmu", f"{case}_ref.opt", f"{case}_ref.csv", "ReadMe.md", "LICENSE.txt"]:
@@ -59,6 +60,19 @@ def test_the_three_importers_pass_and_agree_bit_for_bit(tree, case):
     assert xc.same_values(fmpy_out, fmi_rs_out), f"{case}: fmpy and fmi-rs differ"
     # The C harness reads the case's own files (_ref.opt, _in.csv) and steps as fmpy does.
     assert xc.same_values(fmpy_out, harness_out), f"{case}: fmpy and the C harness differ"
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_the_fmi3_case_runs_as_the_fmi2_case_byte_for_byte(tree, case):
+    out = tree[0]
+    d3 = out / "fmus" / "3.0" / "cs" / "x86_64-linux" / "GearDyn" / xc.version() / case
+    with zipfile.ZipFile(d3 / f"{case}.fmu") as z:
+        assert 'fmiVersion="3.0"' in z.read("modelDescription.xml").decode()
+        assert "binaries/x86_64-linux/GearDyn.so" in z.namelist()
+    [res] = sorted(out.glob(f"results/3.0/cs/x86_64-linux/FMPy/*/GearDyn/{xc.version()}/{case}"))
+    assert (res / "passed").is_file(), (res / "failed").read_text() if (res / "failed").exists() else res
+    fmpy2 = next(d for d in result_dirs(out, case) if d.parts[-5] == "FMPy")
+    assert (res / f"{case}_out.csv").read_bytes() == (fmpy2 / f"{case}_out.csv").read_bytes()
 
 
 def test_the_c_harness_steps_as_fmpy_does_around_an_input_event_between_output_points(tree, tmp_path):

@@ -17,6 +17,16 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
+/// The declared type that carries a Float64's unit and display unit. FMI 3.0 lets a variable name
+/// them itself too, but importers differ there (fmi-rs 0.8 reads them only from a type), while
+/// every importer reads a declared type.
+fn float_type(unit: &str, display: Option<&str>) -> String {
+    match display {
+        Some(d) => format!("{unit}:{d}"),
+        None => unit.to_string(),
+    }
+}
+
 /// modelDescription.xml for FMI 3.0 Co-Simulation of `vars` (the table's rows, or rows with other
 /// start values) and the table's arrays.
 pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variable], token: &str) -> String {
@@ -41,8 +51,25 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
         caps.variable_step
     );
     xml_parts::unit_definitions(w, info);
-    if !info.enum_types.is_empty() {
+    let has_seconds = info.units.iter().any(|u| u.name == "s");
+    // The unit pairs of the Float64 variables, in order of first use: one Float64Type each.
+    let mut floats: Vec<(&str, Option<&str>)> = vec![];
+    let pairs = vars.iter().filter(|v| v.ty == VarType::Real).filter_map(|v| v.unit.map(|u| (u, v.display_unit)));
+    let array_pairs = table.arrays().iter().enumerate().filter_map(|(k, a)| {
+        let first = table.array_elements(k).first().map(|&i| &vars[i]);
+        a.unit.or(first.and_then(|v| v.unit)).map(|u| (u, a.display_unit.or(first.and_then(|v| v.display_unit))))
+    });
+    for p in has_seconds.then_some(("s", None)).into_iter().chain(pairs).chain(array_pairs) {
+        if !floats.contains(&p) {
+            floats.push(p);
+        }
+    }
+    if !info.enum_types.is_empty() || !floats.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");
+        for (unit, display) in &floats {
+            let d = display.map(|d| format!(r#" displayUnit="{}""#, esc(d))).unwrap_or_default();
+            let _ = writeln!(w, r#"    <Float64Type name="{}" unit="{}"{d}/>"#, esc(&float_type(unit, *display)), esc(unit));
+        }
         for e in info.enum_types {
             let _ = writeln!(w, r#"    <EnumerationType name="{}">"#, esc(e.name));
             for (name, value, desc) in e.items {
@@ -55,7 +82,7 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
     xml_parts::log_categories_and_experiment(w, info);
     let _ = writeln!(w, "  <ModelVariables>");
     // The one independent variable FMI 3.0 requires; in seconds where the model defines "s".
-    let unit = if info.units.iter().any(|u| u.name == "s") { r#" unit="s""# } else { "" };
+    let unit = if has_seconds { r#" declaredType="s""# } else { "" };
     let _ = writeln!(
         w,
         r#"    <Float64 name="time" valueReference="{}" description="simulation time" causality="independent" variability="continuous"{unit}/>"#,
@@ -88,14 +115,14 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
         if let Some(init) = v.initial() {
             let _ = write!(attrs, r#" initial="{init}""#);
         }
-        if let VarType::Enumeration(t) = v.ty {
-            let _ = write!(attrs, r#" declaredType="{t}""#);
-        }
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{}""#, esc(u));
-        }
-        if let Some(u) = v.display_unit {
-            let _ = write!(attrs, r#" displayUnit="{}""#, esc(u));
+        match (v.ty, v.unit) {
+            (VarType::Enumeration(t), _) => {
+                let _ = write!(attrs, r#" declaredType="{t}""#);
+            }
+            (VarType::Real, Some(u)) => {
+                let _ = write!(attrs, r#" declaredType="{}""#, esc(&float_type(u, v.display_unit)));
+            }
+            _ => {}
         }
         let int_like = matches!(v.ty, VarType::Integer | VarType::Enumeration(_));
         for (k, b) in [("min", v.min), ("max", v.max)] {
@@ -137,10 +164,7 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
             esc(a.description)
         );
         if let Some(u) = unit {
-            let _ = write!(attrs, r#" unit="{}""#, esc(u));
-        }
-        if let Some(u) = display {
-            let _ = write!(attrs, r#" displayUnit="{}""#, esc(u));
+            let _ = write!(attrs, r#" declaredType="{}""#, esc(&float_type(u, display)));
         }
         let dimension = match a.length {
             ArrayLength::Of(names) => format!(r#"<Dimension start="{}"/>"#, names.len()),
