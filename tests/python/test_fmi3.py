@@ -6,6 +6,7 @@ in tests/fmu_import.rs."""
 import pathlib
 import threading
 
+import fmpy
 import numpy as np
 import pytest
 import xmlschema
@@ -14,7 +15,6 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
 from fmpy.validation import validate_fmu
 
-import fmpy
 import geardyn.diagnostics as gd
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
