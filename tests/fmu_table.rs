@@ -37,6 +37,33 @@ fn checked_in_model_description_is_what_the_table_produces() {
 }
 
 #[test]
+fn checked_in_fmi3_model_description_is_what_the_table_produces() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/fmi3/modelDescription.xml");
+    let on_disk = std::fs::read_to_string(path).expect("modelDescription/fmi3/modelDescription.xml");
+    assert!(
+        on_disk == fmu::model_description_fmi3(),
+        "modelDescription/fmi3/modelDescription.xml differs from the variable table: run `cargo run --release -p fmu-build -- --write-model-description`"
+    );
+}
+
+#[test]
+fn the_arrays_are_vectors_of_their_scalar_rows_and_one_sized_by_a_structural_parameter() {
+    let t = table();
+    let arrays = t.arrays();
+    let scalars: HashSet<u32> = t.vars().iter().map(|v| v.vr).collect();
+    assert!(arrays.iter().all(|a| !scalars.contains(&a.vr)), "array value references are their own");
+    for (k, a) in arrays.iter().enumerate().skip(1) {
+        let names: Vec<&str> = t.array_elements(k).iter().map(|&i| t.vars()[i].name).collect();
+        assert_eq!(names, ["x", "y", "z"].map(|c| format!("{}_{c}", a.name)), "{}", a.name);
+    }
+    assert_eq!(arrays[variables::SA_WAVEFORM].name, "sa.waveform");
+    let structural: Vec<&str> = (0..t.vars().len()).filter(|&i| t.is_structural(i)).map(|i| t.vars()[i].name).collect();
+    assert_eq!(structural, [variables::SA_POINTS.0]);
+    // FMI 2.0's interface has no arrays: its GUID is the scalars' alone.
+    assert_eq!(geardyn::fmi_layer::guid::<GearDynFmu>(), interface_guid(GearDynFmu::info(), t.vars()));
+}
+
+#[test]
 fn names_and_value_references_are_unique_and_every_model_8_name_is_there() {
     let vars = table().vars();
     let names: HashSet<_> = vars.iter().map(|v| v.name).collect();
