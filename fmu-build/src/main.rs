@@ -311,6 +311,8 @@ fn pack_rig(out_dir: &Path) -> Result<PathBuf, String> {
     let rig = root().join("examples").join("rig");
     let gearbox = out_dir.join("GearDyn_rig.fmu");
     case_fmu(&gearbox, &rig.join("GearDyn_rig_start_values.txt"), &[], false)?;
+    // The rig's gearbox as an FMI 3.0 FMU too, for the FMI 3.0 container (geardyn.rig).
+    case_fmu(&out_dir.join("GearDyn3_rig.fmu"), &rig.join("GearDyn_rig_start_values.txt"), &[], true)?;
     let ssd = std::fs::read(rig.join("SystemStructure.ssd")).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
     let path = rig.join("rig.ssp");
     let fmus: Vec<(&str, Vec<u8>)> = ["Motor.fmu", "Brake.fmu", "GearDyn_rig.fmu"]

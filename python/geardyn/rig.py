@@ -135,6 +135,79 @@ def container(ssp, step, out_dir):
     return fmu
 
 
+#: The FMI 3.0 FMU of each SSD component's FMU, as fmu-build packs them.
+FMI3_OF = {"Motor.fmu": "Motor3.fmu", "Brake.fmu": "Brake3.fmu", "GearDyn_rig.fmu": "GearDyn3_rig.fmu"}
+
+
+def container_fmi3(ssp, step, out_dir):
+    """The rig of `ssp` as one FMI 3.0 container FMU built by fmpy.container_fmu from the three
+    FMI 3.0 FMUs (Motor3.fmu, Brake3.fmu, GearDyn3_rig.fmu), its components exchanging values
+    every `step` seconds. Its variables are the SSD's system outputs and the Float64 ones of
+    EXPOSED. fmpy's container runtime (0.3.32) reads a component's Int32 variable with
+    fmi3GetFloat64, which GearDyn refuses, so the integer outputs (gearbox.pairs_in_contact,
+    gearbox.sa_revolutions) and the integer parameters are left out; and it keeps value
+    reference 0 for the independent variable, so `time` comes first."""
+    import copy
+    import uuid
+
+    from fmpy import read_model_description
+    from fmpy.container_fmu.cli import create_container_fmu
+    from fmpy.container_fmu.config import Component, Configuration, Connection
+    from fmpy.model_description import CoSimulation, ModelDescription, ModelVariable, Unknown
+    from fmpy.ssp.ssd import read_ssd
+
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    system = read_ssd(str(ssp)).system
+    components = {}
+    for e in system.elements:
+        f = fmu_dir() / FMI3_OF[pathlib.Path(e.source).name]
+        components[e.name] = Component(name=e.name, filename=f, modelDescription=read_model_description(str(f)))
+    by_file = {pathlib.Path(e.source).name: e.name for e in system.elements}  # EXPOSED names the SSD's files
+
+    def var(component, name):
+        return next(v for v in components[component].modelDescription.modelVariables if v.name == name)
+
+    name = re.sub(r"\W", "_", f"{pathlib.Path(ssp).stem}3_{step:g}".replace(".", "p").replace("-", "m"))
+    md = ModelDescription(fmiVersion="3.0", modelName=name, description=f"{pathlib.Path(ssp).name} as an FMI 3.0 container",
+                          instantiationToken="{%s}" % uuid.uuid5(uuid.NAMESPACE_URL, f"geardyn/rig/{name}"),
+                          coSimulation=CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=step))
+    connections, mappings = [], {}
+    for c in system.connections:
+        if c.startElement and c.endElement:
+            connections.append(Connection(startElement=components[c.startElement], startConnectors=[var(c.startElement, c.startConnector)],
+                                          endElement=components[c.endElement], endConnectors=[var(c.endElement, c.endConnector)]))
+            continue
+        src = var(c.startElement, c.startConnector)
+        if src.type == "Float64":
+            v = copy.copy(src)
+            v.name, v.causality = c.endConnector, "output"
+            mappings[v] = [(components[c.startElement], src)]
+    for exposed, f, variable in EXPOSED:
+        src = var(by_file[f], variable)
+        if src.type == "Float64":
+            v = copy.copy(src)
+            v.name = exposed
+            mappings[v] = [(components[by_file[f]], src)]
+    time = ModelVariable(name="time", type="Float64", causality="independent", variability="continuous")
+    md.modelVariables = [time] + list(mappings)
+    types = {v.declaredType.name: v.declaredType for v in md.modelVariables if v.declaredType is not None}
+    units = {u.name: u for c in components.values() for u in c.modelDescription.unitDefinitions}
+    time.declaredType = types.get("s")
+    md.typeDefinitions, md.unitDefinitions = list(types.values()), list(units.values())
+    outputs = [v for v in mappings if v.causality == "output"]
+    md.outputs = [Unknown(variable=v) for v in outputs]
+    md.initialUnknowns = [Unknown(variable=v) for v in outputs]
+    config = Configuration(parallelDoStep=False, modelDescription=md, components=list(components.values()), connections=connections,
+                           variableMappings=mappings)
+    work = out_dir / f"{name}.unzipped"
+    work.mkdir(exist_ok=True)
+    fmu = out_dir / f"{name}.fmu"
+    create_container_fmu(config, work, fmu)
+    shutil.rmtree(work)
+    return fmu
+
+
 def run_ssp(ssp, stop, step):
     """The rig with fmpy's SSP master; the system outputs at the end of each step."""
     from fmpy.ssp.simulation import simulate_ssp
@@ -203,7 +276,8 @@ def summary(res, settle=SETTLE):
     m["speed_sd"] = float(np.std(res["drive.speed"][w]))
     m["sa_rms"] = float(res["gearbox.sa_rms"][-1])
     m["sa_kurtosis"] = float(res["gearbox.sa_kurtosis"][-1])
-    m["sa_revolutions"] = int(res["gearbox.sa_revolutions"][-1])
+    if "gearbox.sa_revolutions" in res:  # not in the FMI 3.0 container (container_fmi3)
+        m["sa_revolutions"] = int(res["gearbox.sa_revolutions"][-1])
     return m
 
 

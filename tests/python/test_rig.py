@@ -52,10 +52,13 @@ def runs(tmp_path_factory):
     ssp = rig.run_ssp(rig.SSP, STOP, STEP)
     cont = rig.run_container(rig.container(rig.SSP, STEP, work), STOP, STEP)
     half = rig.run_ssp(rig.SSP, STOP, STEP / 2)
-    return {"ssp": ssp, "container": cont, "half": half}
+    box3 = rig.container_fmi3(rig.SSP, STEP, work)
+    assert validate_fmu(str(box3)) == []
+    cont3 = rig.run_container(box3, STOP, STEP)
+    return {"ssp": ssp, "container": cont, "half": half, "container3": cont3}
 
 
-@pytest.mark.parametrize("engine", ["ssp", "container"])
+@pytest.mark.parametrize("engine", ["ssp", "container", "container3"])
 def test_the_rig_settles_at_40_rps_and_carries_the_brake_torque_through_the_gear_ratio(runs, engine):
     s = rig.summary(runs[engine])
     assert abs(s["drive.speed"] - rig.SPEED) < 0.005 * rig.SPEED, s
@@ -79,7 +82,19 @@ def test_ssp_and_container_agree(runs):
         assert np.max(np.abs(a[n] - b[n])) < 1e-6 * np.max(np.abs(a[n])), n
 
 
-@pytest.mark.parametrize("engine", ["ssp", "container"])
+def test_the_fmi3_container_of_the_fmi3_fmus_gives_the_ssp_run_s_values(runs):
+    # fmpy.container_fmu steps its components on the values exchanged at the last communication
+    # point, as fmpy's SSP master does: the same values through the FMI 3.0 FMUs, equal to the
+    # last bit (array_equal: the motor's power at rest is -0.0 in one and 0.0 in the other).
+    a, b = runs["ssp"], runs["container3"]
+    assert np.allclose(a["time"], b["time"], rtol=0, atol=1e-9)
+    shown = [n for n in b if n != "time"]
+    assert "gearbox.acceleration_y" in shown and "load.torque_setpoint" not in shown and len(shown) >= 15
+    for n in shown:
+        assert np.array_equal(a[n], b[n]), n
+
+
+@pytest.mark.parametrize("engine", ["ssp", "container", "container3"])
 def test_energy_motor_power_is_brake_power_plus_damping_loss(runs, engine):
     s = rig.summary(runs[engine])
     motor, brake, damping = s["drive.shaft_power"], s["load.power"], s["gearbox.damping_power"]
@@ -156,3 +171,20 @@ def test_the_container_s_parameters_reach_the_embedded_fmus(tmp_path):
     assert np.array_equal(base, same), "the default seed reproduces the default run"
     with pytest.raises(FMICallException):
         rig.run_container(box, 0.01, STEP, start_values={"gearbox.gear.grade": 99})
+
+
+def test_the_fmi3_container_s_inputs_and_parameters_reach_the_embedded_fmus(tmp_path):
+    # The Float64 ones of EXPOSED: the drive's set-point settles the rig at 30 rps, the fault
+    # changes the vibration, and a load profile on the input moves the torque.
+    box = rig.container_fmi3(rig.SSP, STEP, tmp_path)
+    slow = rig.run_container(box, rig.SETTLE + 0.4, STEP, start_values={"drive.speed_setpoint": 2 * math.pi * 30})
+    w = slow["time"] >= rig.SETTLE
+    assert abs(np.mean(slow["drive.speed"][w]) - 2 * math.pi * 30) < 0.005 * 2 * math.pi * 30
+    stop = rig.SETTLE + 0.2
+    base = rig.run_container(box, stop, STEP)["gearbox.acceleration_y"]
+    faulty = rig.run_container(box, stop, STEP, start_values={"gearbox.fault.diameter": 3e-3})["gearbox.acceleration_y"]
+    assert not np.array_equal(base, faulty)
+    profile = np.array([(0.0, 10.0), (rig.SETTLE, 10.0), (rig.SETTLE, 20.0), (stop, 20.0)],
+                       dtype=[("time", float), ("load.torque_setpoint", float)])
+    loaded = rig.run_container(box, stop, STEP, input=profile)
+    assert np.mean(loaded["load.torque"][-100:]) > 15.0
