@@ -13,11 +13,16 @@
  *                                     interpolated as fmpy does, the outputs that VARS lists
  *                                     ("output NAME VR R|I", "input NAME VR") written to OUT as CSV
  *                                     with 17 significant digits, enough to name every double.
+ *   harness LIB TOKEN lifecycle3 | reload3 N | threads3 N
+ *                                     the same through the library's FMI 3.0 functions (TOKEN:
+ *                                     the FMI 3.0 instantiationToken); lifecycle3 prints the
+ *                                     outputs that lifecycle prints, bit for bit
  *
- * The FMI 2.0 types are declared here as the standard's headers define them (all pointers and
+ * The FMI 2.0 and 3.0 types are declared here as the standard's headers define them (all pointers and
  * ints), so the harness needs no headers of its own. Build with -ffp-contract=off: the input
  * interpolation must round as numpy's does, never fused. */
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -229,8 +234,108 @@ static int life_cycle(const Api *api, const char *guid, const char *name, double
     return 0;
 }
 
+/* ---- FMI 3.0: the same library's fmi3* functions ---- */
+
+typedef void *fmi3Instance;
+typedef void *fmi3FMUState;
+typedef int fmi3Status; /* 0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal */
+typedef void (*fmi3LogMessageCallback)(void *env, fmi3Status status, const char *category, const char *message);
+typedef void (*fmi3IntermediateUpdateCallback)(void *, double, bool, bool, bool, bool, bool *, double *);
+
+typedef struct {
+    Lib lib;
+    fmi3Instance (*instantiate)(const char *, const char *, const char *, bool, bool, bool, bool, const unsigned int *, size_t, void *,
+                                fmi3LogMessageCallback, fmi3IntermediateUpdateCallback);
+    void (*free_instance)(fmi3Instance);
+    fmi3Status (*enter_init)(fmi3Instance, bool, double, double, bool, double);
+    fmi3Status (*exit_init)(fmi3Instance);
+    fmi3Status (*terminate)(fmi3Instance);
+    fmi3Status (*reset)(fmi3Instance);
+    fmi3Status (*set_float64)(fmi3Instance, const unsigned int *, size_t, const double *, size_t);
+    fmi3Status (*get_float64)(fmi3Instance, const unsigned int *, size_t, double *, size_t);
+    fmi3Status (*do_step)(fmi3Instance, double, double, bool, bool *, bool *, bool *, double *);
+    fmi3Status (*get_state)(fmi3Instance, fmi3FMUState *);
+    fmi3Status (*set_state)(fmi3Instance, fmi3FMUState);
+    fmi3Status (*free_state)(fmi3Instance, fmi3FMUState *);
+    fmi3Status (*serialized_size)(fmi3Instance, fmi3FMUState, size_t *);
+    fmi3Status (*serialize)(fmi3Instance, fmi3FMUState, unsigned char *, size_t);
+    fmi3Status (*deserialize)(fmi3Instance, const unsigned char *, size_t, fmi3FMUState *);
+} Api3;
+
+static void log3(void *env, fmi3Status status, const char *category, const char *message) {
+    (void)env;
+    (void)category;
+    if (status >= 3) fprintf(stderr, "FMU error: %s\n", message);
+}
+
+static int load3(Api3 *api, const char *path) {
+    api->lib = lib_open(path);
+    if (!api->lib) {
+        fprintf(stderr, "cannot load %s: %s\n", path, lib_error());
+        return 0;
+    }
+    SYM(instantiate, "fmi3InstantiateCoSimulation");
+    SYM(free_instance, "fmi3FreeInstance");
+    SYM(enter_init, "fmi3EnterInitializationMode");
+    SYM(exit_init, "fmi3ExitInitializationMode");
+    SYM(terminate, "fmi3Terminate");
+    SYM(reset, "fmi3Reset");
+    SYM(set_float64, "fmi3SetFloat64");
+    SYM(get_float64, "fmi3GetFloat64");
+    SYM(do_step, "fmi3DoStep");
+    SYM(get_state, "fmi3GetFMUState");
+    SYM(set_state, "fmi3SetFMUState");
+    SYM(free_state, "fmi3FreeFMUState");
+    SYM(serialized_size, "fmi3SerializedFMUStateSize");
+    SYM(serialize, "fmi3SerializeFMUState");
+    SYM(deserialize, "fmi3DeserializeFMUState");
+    return 1;
+}
+
+/* life_cycle through FMI 3.0: the same calls in the same order, so the same outputs. */
+static int life_cycle3(const Api3 *api, const char *token, const char *name, double out[3]) {
+    fmi3Instance c = api->instantiate(name, token, NULL, false, false, false, false, NULL, 0, NULL, log3, NULL);
+    if (!c) {
+        fprintf(stderr, "fmi3InstantiateCoSimulation failed\n");
+        return 1;
+    }
+    const unsigned int params[2] = {VR_FAULT_DIAMETER, VR_BRAKE_TORQUE};
+    const double values[2] = {3e-3, 12.0};
+    CHECK(api->enter_init(c, false, 0.0, 0.0, false, 0.0));
+    CHECK(api->set_float64(c, params, 2, values, 2));
+    CHECK(api->exit_init(c));
+    double t = 0.0, h = 1e-3, last = 0.0;
+    bool event = false, stop = false, early = false;
+    for (int k = 0; k < 20; k++, t += h) CHECK(api->do_step(c, t, h, true, &event, &stop, &early, &last));
+    fmi3FMUState state = NULL, copy = NULL;
+    CHECK(api->get_state(c, &state));
+    size_t size = 0;
+    CHECK(api->serialized_size(c, state, &size));
+    unsigned char *bytes = malloc(size);
+    CHECK(api->serialize(c, state, bytes, size));
+    CHECK(api->deserialize(c, bytes, size, &copy));
+    free(bytes);
+    for (int k = 0; k < 10; k++, t += h) CHECK(api->do_step(c, t, h, true, &event, &stop, &early, &last));
+    CHECK(api->set_state(c, copy));
+    t -= 10 * h;
+    for (int k = 0; k < 10; k++, t += h) CHECK(api->do_step(c, t, h, true, &event, &stop, &early, &last));
+    if (event || stop || early || last != t) {
+        fprintf(stderr, "fmi3DoStep: event %d, terminate %d, early return %d, last time %a (expected %a)\n", event, stop, early, last, t);
+        return 1;
+    }
+    const unsigned int outs[3] = {VR_VIB_Y, VR_MESH_FORCE, VR_GEAR_ANGLE};
+    CHECK(api->get_float64(c, outs, 3, out, 3));
+    CHECK(api->free_state(c, &state));
+    /* `copy` is left for fmi3FreeInstance to free: the FMU owns its states. */
+    CHECK(api->terminate(c));
+    CHECK(api->reset(c));
+    api->free_instance(c);
+    return 0;
+}
+
 typedef struct {
     const Api *api;
+    const Api3 *api3;
     const char *guid;
     double out[3];
     int rc;
@@ -240,7 +345,7 @@ static void *thread_main(void *p) {
     Job *j = p;
     char name[32];
     snprintf(name, sizeof name, "t%p", p);
-    j->rc = life_cycle(j->api, j->guid, name, j->out);
+    j->rc = j->api3 ? life_cycle3(j->api3, j->guid, name, j->out) : life_cycle(j->api, j->guid, name, j->out);
     return NULL;
 }
 
@@ -466,12 +571,14 @@ static int run_case(const Api *api, const char *guid, char **argv) {
 
 int main(int argc, char **argv) {
     if (argc < 4) {
-        fprintf(stderr, "usage: harness LIB GUID lifecycle|reload N|threads N|case RESOURCES OPT IN VARS OUT\n");
+        fprintf(stderr, "usage: harness LIB GUID lifecycle|reload N|threads N|case RESOURCES OPT IN VARS OUT\n"
+                        "       harness LIB TOKEN lifecycle3|reload3 N|threads3 N\n");
         return 2;
     }
     const char *lib = argv[1], *guid = argv[2], *mode = argv[3];
     int n = argc > 4 ? atoi(argv[4]) : 1;
     Api api;
+    Api3 api3;
     double out[3];
     if (strcmp(mode, "case") == 0) {
         if (argc < 9) {
@@ -502,12 +609,29 @@ int main(int argc, char **argv) {
         printf("reload %d cycles: memory grew by %ld KiB over the last %d\n", n, memory_kib() - first, n - 1 - n / 5);
         return 0;
     }
-    if (strcmp(mode, "threads") == 0) {
-        if (!load(&api, lib) || life_cycle(&api, guid, "serial", out)) return 1;
+    if (strcmp(mode, "lifecycle3") == 0) {
+        if (!load3(&api3, lib) || life_cycle3(&api3, guid, "c", out)) return 1;
+        printf("outputs %a %a %a\n", out[0], out[1], out[2]);
+        lib_close(api3.lib);
+        return 0;
+    }
+    if (strcmp(mode, "reload3") == 0) {
+        long first = -1;
+        for (int k = 0; k < n; k++) {
+            if (!load3(&api3, lib) || life_cycle3(&api3, guid, "c", out)) return 1;
+            lib_close(api3.lib);
+            if (k == n / 5) first = memory_kib(); /* as in reload */
+        }
+        printf("reload3 %d cycles: memory grew by %ld KiB over the last %d\n", n, memory_kib() - first, n - 1 - n / 5);
+        return 0;
+    }
+    int fmi3 = strcmp(mode, "threads3") == 0;
+    if (strcmp(mode, "threads") == 0 || fmi3) {
+        if (fmi3 ? !load3(&api3, lib) || life_cycle3(&api3, guid, "serial", out) : !load(&api, lib) || life_cycle(&api, guid, "serial", out)) return 1;
         Job *jobs = calloc(n, sizeof *jobs);
         Thread *ids = calloc(n, sizeof *ids);
         for (int k = 0; k < n; k++) {
-            jobs[k] = (Job){&api, guid, {0}, 0};
+            jobs[k] = (Job){&api, fmi3 ? &api3 : NULL, guid, {0}, 0};
             thread_start(&ids[k], thread_main, &jobs[k]);
         }
         int bad = 0;
@@ -518,7 +642,7 @@ int main(int argc, char **argv) {
         printf("threads %d: %s\n", n, bad ? "DIFFER from serial" : "bit-identical to serial");
         free(jobs);
         free(ids);
-        lib_close(api.lib);
+        lib_close(fmi3 ? api3.lib : api.lib);
         return bad;
     }
     fprintf(stderr, "unknown mode %s\n", mode);

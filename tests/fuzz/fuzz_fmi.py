@@ -1,8 +1,9 @@
 """A fuzzer of GearDyn.fmu's C interface: random FMI 2.0 call sequences, judged against a model of
 the standard's Co-Simulation state machine written here from the standard (not from the FMU's
-code), and mutated serialized states.
+code), and mutated serialized states. The same sequences drive GearDyn3.fmu through FMI 3.0
+(`--fmi 3`), judged against FMI 3.0's state machine.
 
-    .venv/bin/python tests/fuzz/fuzz_fmi.py [--seconds 20] [--seed 1] [--fmu target/fmu/GearDyn.fmu]
+    .venv/bin/python tests/fuzz/fuzz_fmi.py [--seconds 20] [--seed 1] [--fmu target/fmu/GearDyn.fmu] [--fmi 2|3]
 
 A run fails on
 - a crash (the child process dies),
@@ -50,12 +51,62 @@ ALLOWED = {
     "getStatus": {STEP, TERM},  # masters read fmi2Terminated after a termination
 }
 CALLS = list(ALLOWED)
+# The FMI 3.0 Co-Simulation state machine (FMI 3.0, section 4.2, without event mode): the same
+# calls, in Step Mode for stepComplete. FMI 3.0 has no fmi2SetupExperiment (its times come with
+# fmi3EnterInitializationMode, so the sequence's setupExperiment only sets the start the next
+# enterInitializationMode passes) and no fmi2GetStatus (skipped).
+ALLOWED3 = ALLOWED | {"setupExperiment": {INST, INIT, STEP, TERM, ERR}, "getStatus": {INST, INIT, STEP, TERM, ERR}}
+
+
+class Fmi3:
+    """GearDyn3.fmu through fmpy's FMU3Slave, under the FMI 2.0 names the sequences use."""
+
+    def __init__(self, md, fmu_dir):
+        from fmpy.fmi3 import FMU3Slave
+
+        self.s = FMU3Slave(guid=md.guid, unzipDirectory=fmu_dir, modelIdentifier="GearDyn", instanceName="fuzz")
+        self.s.instantiate(logMessage=lambda *a: None)
+        self.start = 0.0
+
+    def setupExperiment(self, startTime):
+        self.start = startTime
+
+    def enterInitializationMode(self):
+        self.s.enterInitializationMode(startTime=self.start)
+
+    def getReal(self, vrs):
+        return self.s.getFloat64(vrs)
+
+    def setReal(self, vrs, values):
+        self.s.setFloat64(vrs, values)
+
+    def getFMUstate(self):
+        return self.s.getFMUState()
+
+    def setFMUstate(self, st):
+        self.s.setFMUState(st)
+
+    def freeFMUstate(self, st):
+        self.s.freeFMUState(st)
+
+    def serializeFMUstate(self, st):
+        return self.s.serializeFMUState(st)
+
+    def deSerializeFMUstate(self, data):
+        return self.s.deserializeFMUState(data)
+
+    def getStatus(self, kind):
+        pass
+
+    def __getattr__(self, name):  # exitInitializationMode, terminate, reset, doStep, freeInstance
+        return getattr(self.s, name)
 
 
 def variables(md):
     out = {}
     for v in md.modelVariables:
-        if v.type == "Real":
+        # FMI 2.0's Real, FMI 3.0's Float64 scalars (its arrays hold more than one value).
+        if v.type in ("Real", "Float64") and not v.dimensions:
             lo = float(v.min) if v.min is not None else -math.inf
             hi = float(v.max) if v.max is not None else math.inf
             out[v.name] = (v.valueReference, v.causality, v.variability, lo, hi)
@@ -94,22 +145,31 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
     sys.path.insert(0, str(ROOT / "tests" / "python"))
     from conftest import Log, callbacks
 
-    s = FMU2Slave(guid=md.guid, unzipDirectory=fmu_dir, modelIdentifier="GearDyn", instanceName="fuzz")
-    s.instantiate(callbacks=callbacks(Log()))
+    fmi3 = md.fmiVersion == "3.0"
+    allowed = ALLOWED3 if fmi3 else ALLOWED
+    if fmi3:
+        s = Fmi3(md, fmu_dir)
+    else:
+        s = FMU2Slave(guid=md.guid, unzipDirectory=fmu_dir, modelIdentifier="GearDyn", instanceName="fuzz")
+        s.instantiate(callbacks=callbacks(Log()))
     state, t = INST, 0.0
     states, saved_meta = [], []
     violations = []
     for k, call in enumerate(seq):
         progress(k)
         name = call[0]
-        ok_required_error = name not in ("reset",) and state not in ALLOWED[name]
+        ok_required_error = name not in ("reset",) and state not in allowed[name]
         why = f"{name} in state {state}"
         try:
             if name == "setupExperiment":
                 s.setupExperiment(startTime=call[1])
-                if not math.isfinite(call[1]):
+                if not math.isfinite(call[1]) and not fmi3:
                     ok_required_error, why = True, "setupExperiment with a non-finite start"
+                if fmi3:
+                    continue  # only the start of the next enterInitializationMode
             elif name == "enterInitializationMode":
+                if fmi3 and not math.isfinite(s.start):
+                    ok_required_error, why = True, "enterInitializationMode with a non-finite start"
                 s.enterInitializationMode()
             elif name == "exitInitializationMode":
                 s.exitInitializationMode()
@@ -185,6 +245,8 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
                     violations.append(f"call {k}: OK where an error is required: {why}")
                 continue
             elif name == "getStatus":
+                if fmi3:
+                    continue
                 if call[1] == 0:
                     ok_required_error, why = True, "fmi2DoStepStatus with no fmi2DoStep pending (fmi2Discard)"
                 s.getStatus(call[1])
@@ -194,8 +256,8 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
             state = {"enterInitializationMode": INIT, "exitInitializationMode": STEP, "terminate": TERM, "reset": INST}.get(name, state)
             if name == "reset":
                 t = 0.0
-            if name == "setupExperiment":
-                t = call[1]
+            if name == "setupExperiment" or (fmi3 and name == "enterInitializationMode"):
+                t = s.start if fmi3 else call[1]
         except FMICallException:
             # An error: the FMU refused. It keeps its state (GearDyn documents this), so the model
             # does too, and a refused step does not advance the time.
@@ -310,9 +372,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "GearDyn.fmu"))
+    ap.add_argument("--fmu", default=None, help="default target/fmu/GearDyn.fmu, with --fmi 3 GearDyn3.fmu")
+    ap.add_argument("--fmi", choices=["2", "3"], default="2", help="the FMI version (of --fmu's default)")
     args = ap.parse_args(argv)
-    n_seq, n_calls, failures = fuzz(args.fmu, args.seconds, args.seed)
+    fmu = args.fmu or str(ROOT / "target" / "fmu" / ("GearDyn3.fmu" if args.fmi == "3" else "GearDyn.fmu"))
+    n_seq, n_calls, failures = fuzz(fmu, args.seconds, args.seed)
     print(f"fuzz: {n_seq} sequences, {n_calls} calls, {len(failures)} failures")
     for seq, msg in failures[:20]:
         print(f"  {msg}: {json.dumps(seq)[:300]}")

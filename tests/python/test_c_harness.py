@@ -1,5 +1,6 @@
 """GearDyn's shared library as a C importer loads it (tests/c/harness.c): a full life cycle
-under valgrind's memcheck, reload cycles, and threads against a serial run."""
+under valgrind's memcheck, reload cycles, and threads against a serial run, through FMI 2.0 and
+through FMI 3.0 (the same library's fmi3* functions)."""
 import pathlib
 import re
 import shutil
@@ -23,6 +24,12 @@ def harness():
     return [str(exe), str(LIB), guid]
 
 
+@pytest.fixture(scope="module")
+def harness3(harness):
+    token = re.search(r'instantiationToken="([^"]+)"', (ROOT / "modelDescription" / "fmi3" / "modelDescription.xml").read_text()).group(1)
+    return harness[:2] + [token]
+
+
 def run(cmd, timeout=600):
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     assert out.returncode == 0, out.stdout + out.stderr
@@ -43,12 +50,29 @@ def test_reload_cycles_do_not_grow_the_resident_set(harness):
     assert grown < 100, text
 
 
-@pytest.mark.parametrize("mode", [["lifecycle"], ["reload", "3"], ["threads", "2"]])
-def test_valgrind_memcheck_finds_no_leak_and_no_error(harness, mode):
+def test_the_fmi3_life_cycle_gives_the_fmi2_outputs_bit_for_bit_and_threads_agree(harness, harness3):
+    two, three = run(harness + ["lifecycle"]), run(harness3 + ["lifecycle3"])
+    assert re.search(r"outputs \S+ \S+ \S+", two).group(0) == re.search(r"outputs \S+ \S+ \S+", three).group(0)
+    assert "bit-identical to serial" in run(harness3 + ["threads3", "8"])
+    # And each version refuses the other's token.
+    out = subprocess.run(harness[:2] + [harness3[2], "lifecycle"], capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0 and "does not match" in out.stderr
+
+
+def test_fmi3_reload_cycles_do_not_grow_the_resident_set(harness3):
+    text = run(harness3 + ["reload3", "200"])
+    grown = int(re.search(r"grew by (-?\d+) KiB", text).group(1))
+    print(text)
+    assert grown < 100, text
+
+
+@pytest.mark.parametrize("mode", [["lifecycle"], ["reload", "3"], ["threads", "2"], ["lifecycle3"], ["reload3", "3"], ["threads3", "2"]])
+def test_valgrind_memcheck_finds_no_leak_and_no_error(harness, harness3, mode):
     valgrind = shutil.which("valgrind")
     if valgrind is None:
         pytest.skip("valgrind is not installed (scripts/setup.sh installs it)")
-    text = run([valgrind, "--leak-check=full", "--error-exitcode=9"] + harness + mode, timeout=900)
+    which = harness3 if mode[0].endswith("3") else harness
+    text = run([valgrind, "--leak-check=full", "--error-exitcode=9"] + which + mode, timeout=900)
     summary = {k: int(v.replace(",", "")) for k, v in re.findall(r"(definitely lost|indirectly lost): ([\d,]+) bytes", text)}
     errors = int(re.search(r"ERROR SUMMARY: (\d+) errors", text).group(1))
     assert errors == 0 and summary.get("definitely lost", 0) == 0 and summary.get("indirectly lost", 0) == 0, text[-3000:]
