@@ -20,6 +20,12 @@ MODELS = {"GearDyn.fmu": "GearDyn", "GearDyn_rig.fmu": "GearDyn", "Motor.fmu": "
 PLATFORMS = {"linux64": ".so", "win64": ".dll", "aarch64-linux": ".so", "darwin64": ".dylib"}
 # What an FMI 2.0 Co-Simulation binary exports: the common, CS and ME functions (export_fmi2!).
 FMI2_FUNCTIONS = 44
+# The FMI 3.0 FMUs: the same binaries under FMI 3.0's folders (the universal macOS one in both).
+MODELS3 = {"GearDyn3.fmu": "GearDyn", "GearDyn3_rig.fmu": "GearDyn", "Motor3.fmu": "Motor", "Brake3.fmu": "Brake"}
+PLATFORMS3 = {"x86_64-linux": "linux64", "x86_64-windows": "win64", "aarch64-linux": "aarch64-linux", "x86_64-darwin": "darwin64",
+              "aarch64-darwin": "darwin64"}
+# Every function of the FMI 3.0 headers (export_fmi3!).
+FMI3_FUNCTIONS = 75
 # What the win64 DLL may import: Windows' own DLLs, never a mingw runtime an end user lacks.
 WINDOWS_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll",
                 "api-ms-win-core-synch-l1-2-0.dll"}
@@ -58,20 +64,38 @@ def test_every_fmu_carries_every_platform_and_passes_fmpys_validation_and_fmutoo
     assert "No semantic error" in text and "compliant with FMI-2.0" in text, text
 
 
+@pytest.mark.parametrize("fmu3", sorted(MODELS3))
+def test_every_fmi3_fmu_carries_the_fmi2_binaries_under_fmi3_folders_and_passes_fmpy_and_fmutool(fmu3):
+    fmu2 = fmu3.replace("3", "", 1)
+    ext = {p: PLATFORMS[p2] for p, p2 in PLATFORMS3.items()}
+    with zipfile.ZipFile(FMUS / fmu3) as z3, zipfile.ZipFile(FMUS / fmu2) as z2:
+        names = sorted(n for n in z3.namelist() if n.startswith("binaries/"))
+        assert names == sorted(f"binaries/{p}/{MODELS3[fmu3]}{ext[p]}" for p in PLATFORMS3), names
+        for p, p2 in PLATFORMS3.items():
+            assert z3.read(f"binaries/{p}/{MODELS3[fmu3]}{ext[p]}") == z2.read(f"binaries/{p2}/{MODELS[fmu2]}{PLATFORMS[p2]}"), p
+    assert validate_fmu(str(FMUS / fmu3)) == []
+    fmutool = pathlib.Path(sys.executable).parent / "fmutool"
+    text = output([str(fmutool), "-input", str(FMUS / fmu3), "-check"])
+    assert "No semantic error against the FMI-3" in text and "compliant with FMI-3.0" in text, text
+
+
 @pytest.mark.parametrize("fmu", sorted(MODELS))
 @pytest.mark.parametrize("platform", ["linux64", "aarch64-linux", "darwin64"])
-def test_the_elf_and_mach_o_binaries_export_every_fmi2_function(fmu, platform, tmp_path):
+def test_the_elf_and_mach_o_binaries_export_every_fmi2_and_fmi3_function(fmu, platform, tmp_path):
     lib = binary(fmu, platform, tmp_path)
     arch = ["--arch=all"] if platform == "darwin64" else []
-    names = set(re.findall(r" T _?(fmi2\w+)$", output([tool("llvm-nm"), "-g", "--defined-only", *arch, str(lib)]), re.M))
+    symbols = output([tool("llvm-nm"), "-g", "--defined-only", *arch, str(lib)])
+    names = set(re.findall(r" T _?(fmi2\w+)$", symbols, re.M))
     assert len(names) == FMI2_FUNCTIONS, sorted(names)
+    assert len(set(re.findall(r" T _?(fmi3\w+)$", symbols, re.M))) == FMI3_FUNCTIONS
 
 
 @pytest.mark.parametrize("fmu", sorted(MODELS))
-def test_the_win64_dll_exports_every_fmi2_function_and_needs_only_windows_own_dlls(fmu, tmp_path):
+def test_the_win64_dll_exports_every_fmi2_and_fmi3_function_and_needs_only_windows_own_dlls(fmu, tmp_path):
     dump = output([tool("llvm-objdump"), "-p", str(binary(fmu, "win64", tmp_path))])
     exports = set(re.findall(r"\b(fmi2\w+)\b", dump.split("Export Table")[1]))
     assert len(exports) == FMI2_FUNCTIONS, sorted(exports)
+    assert len(set(re.findall(r"\b(fmi3\w+)\b", dump.split("Export Table")[1]))) == FMI3_FUNCTIONS
     imports = {m.lower() for m in re.findall(r"DLL Name: (\S+)", dump)}
     assert imports <= WINDOWS_DLLS, imports - WINDOWS_DLLS
     # The test's stand-in for bcryptprimitives.dll (tests/c/bcryptprimitives.c) never ships.
@@ -115,6 +139,16 @@ def native(tmp_path_factory):
     rc, text = c_harness.run("linux64", lib, guid, ["lifecycle"])
     assert rc == 0, text
     return re.search(r"outputs .*", text).group(0)
+
+
+@pytest.mark.parametrize("platform", c_harness.EMULATED)
+def test_the_fmi3_life_cycle_gives_linux64s_fmi2_bits_on_each_emulated_platform(platform, native, tmp_path):
+    assert c_harness.available(platform) is None, c_harness.available(platform)
+    lib, _, _ = c_harness.extract(FMUS / "GearDyn.fmu", platform, tmp_path)
+    token = re.search(r'instantiationToken="([^"]+)"', zipfile.ZipFile(FMUS / "GearDyn3.fmu").read("modelDescription.xml").decode()).group(1)
+    rc, text = c_harness.run(platform, lib, token, ["lifecycle3"])
+    assert rc == 0, text
+    assert re.search(r"outputs .*", text).group(0) == native
 
 
 @pytest.mark.parametrize("platform", c_harness.EMULATED)
