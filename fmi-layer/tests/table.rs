@@ -105,3 +105,74 @@ fn the_documentation_lists_every_variable() {
         assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
     }
 }
+
+const SIZE: Variable = Variable {
+    ty: VarType::Integer,
+    start: Start::Integer(4),
+    min: Some(1.0),
+    max: Some(64.0),
+    ..Variable::real("n", 5, Causality::Parameter, 0.0, "", "array size")
+};
+
+fn rows_with_size() -> Vec<Variable> {
+    let mut rows = VARS.to_vec();
+    rows.push(SIZE);
+    rows
+}
+
+fn array(vr: u32, length: ArrayLength) -> ArrayVariable {
+    ArrayVariable { name: "a", vr, unit: None, display_unit: None, description: "an array", length }
+}
+
+#[test]
+fn arrays_resolve_their_rows_and_mark_their_size_structural() {
+    let t = VariableTable::owning(rows_with_size())
+        .with_arrays(&[array(10, ArrayLength::Of(&["u", "y"])), ArrayVariable { name: "b", ..array(11, ArrayLength::SizedBy("n")) }]);
+    assert_eq!(t.index_of_array_vr(10), Some(0));
+    assert_eq!(t.index_of_array_vr(11), Some(1));
+    assert_eq!(t.index_of_array_vr(5), None, "a scalar's value reference is no array's");
+    assert_eq!(t.array_elements(0), &[0, 3]);
+    assert!(t.array_elements(1).is_empty());
+    assert_eq!((0..5).filter(|&i| t.is_structural(i)).collect::<Vec<_>>(), [4]);
+    // The arrays are part of the FMI 3.0 token, not of the 2.0 GUID.
+    let info = Counter::info_static();
+    assert_ne!(table::interface_guid_with_arrays(info, t.vars(), t.arrays()), interface_guid(info, t.vars()));
+    assert_eq!(table::interface_guid_with_arrays(info, t.vars(), &[]), interface_guid(info, t.vars()));
+}
+
+#[test]
+#[should_panic(expected = "value reference 3 is taken")]
+fn an_array_may_not_take_a_scalar_s_value_reference() {
+    let _ = VariableTable::owning(rows_with_size()).with_arrays(&[array(3, ArrayLength::Of(&["u"]))]);
+}
+
+#[test]
+#[should_panic(expected = "is not an Integer parameter with min >= 1")]
+fn an_array_is_sized_only_by_an_integer_parameter() {
+    let _ = VariableTable::owning(rows_with_size()).with_arrays(&[array(10, ArrayLength::SizedBy("k"))]);
+}
+
+#[test]
+#[should_panic(expected = "no variable named w")]
+fn an_array_names_only_rows_of_the_table() {
+    let _ = VariableTable::owning(rows_with_size()).with_arrays(&[array(10, ArrayLength::Of(&["w"]))]);
+}
+
+#[test]
+fn the_fmi3_description_declares_the_arrays_with_their_dimensions_and_time() {
+    let t = VariableTable::owning(rows_with_size())
+        .with_arrays(&[array(10, ArrayLength::Of(&["u", "y"])), ArrayVariable { name: "b", ..array(11, ArrayLength::SizedBy("n")) }]);
+    let xml = fmi_layer::fmi3::xml::model_description(Counter::info_static(), &t, t.vars(), "{token}");
+    assert!(xml.contains(r#"<UInt64 name="n" valueReference="5" description="array size" causality="structuralParameter""#), "{xml}");
+    assert!(xml.contains(r#"<Dimension start="2"/>"#) && xml.contains(r#"<Dimension valueReference="5"/>"#), "{xml}");
+    assert!(xml.contains(r#"name="time" valueReference="0""#) && xml.contains(r#"causality="independent""#), "{xml}");
+    assert!(xml.contains(r#"<Output valueReference="10"/>"#) && xml.contains(r#"<Output valueReference="11"/>"#), "{xml}");
+    // Well-formed, as an XML reader sees it.
+    let mut r = quick_xml::Reader::from_str(&xml);
+    loop {
+        match r.read_event().expect("well-formed") {
+            Event::Eof => break,
+            _ => continue,
+        }
+    }
+}
