@@ -277,3 +277,31 @@ fn a_build_from_the_cache_steps_as_a_fresh_build() {
         assert_eq!(f, c);
     }
 }
+
+#[test]
+fn bodies_far_beyond_the_gear_pair_s_scale_are_refused_at_the_build_never_started_from_nan() {
+    // The fuzzer's find (tests/fuzz/regressions): a pinion of 1e4 kg m2, in range, left the
+    // static start without a finite equilibrium and the outputs NaN. Either the build refuses,
+    // naming the inertias, or the start is finite, over the whole range.
+    for j in [1e-12, 1e-6, 1.0, 1e3, 1e4] {
+        for pinion in [true, false] {
+            let mut p = Parameters::set_a();
+            if pinion {
+                p.pinion.polar_inertia = j;
+            } else {
+                p.gear.polar_inertia = j;
+            }
+            match Simulation::new(p) {
+                Ok(s) => {
+                    assert!(s.check_state(s.state()).is_ok(), "J = {j:e}: a build with a non-finite start");
+                    let o = s.outputs();
+                    assert!(o.mesh_force.is_finite() && o.gear_acceleration.iter().all(|x| x.is_finite()), "J = {j:e}");
+                }
+                Err(e) => assert!(e.to_string().contains("pinion.polar_inertia and gear.polar_inertia"), "{e}"),
+            }
+        }
+    }
+    let mut p = Parameters::set_a();
+    p.pinion.polar_inertia = 1e4;
+    assert!(Simulation::new(p).is_err());
+}

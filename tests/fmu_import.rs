@@ -173,7 +173,9 @@ fn with_fmi_rs_fmi3(fmu: &PathBuf) -> (Vec<[f64; 3]>, Vec<f64>, f64) {
     let vr = |n: &str| t.vars()[t.index(n)].vr;
     cs.enter_initialization_mode(None, 0.0, None).unwrap();
     cs.set_int32(&[vr("seed")], &[3]).unwrap();
-    cs.set_float64(&[vr("fault.diameter"), vr("brake.torque")], &[1.5e-3, 12.0]).unwrap();
+    // The average from the start (no settling): it has whole revolutions within the run below.
+    // The physics does not depend on it.
+    cs.set_float64(&[vr("fault.diameter"), vr("brake.torque"), vr("sa.settle_time")], &[1.5e-3, 12.0, 0.0]).unwrap();
     cs.exit_initialization_mode().unwrap();
     let mut out = Vec::with_capacity(STEPS);
     let mut time = 0.0;
@@ -190,11 +192,23 @@ fn with_fmi_rs_fmi3(fmu: &PathBuf) -> (Vec<[f64; 3]>, Vec<f64>, f64) {
         cs.get_float64(&vrs(), &mut v).unwrap();
         out.push(v);
     }
-    let points = 1024;
-    let mut waveform = vec![0.0; points];
-    cs.get_float64(&[300], &mut waveform).unwrap();
-    let mut rms = [0.0];
+    // On to two whole gear revolutions (13.9 rev/s), then the arrays against their scalars.
+    for _ in STEPS..4000 {
+        cs.do_step(time, H, true, &mut event, &mut terminate, &mut early, &mut last).unwrap();
+        time += H;
+    }
+    let arrays = t.arrays();
+    let by_name = |n: &str| arrays.iter().find(|a| a.name == n).expect(n).vr;
+    let mut waveform = vec![0.0; 1024];
+    cs.get_float64(&[by_name("sa.waveform")], &mut waveform).unwrap();
+    let (mut vector, mut scalars) = ([0.0; 3], [0.0; 3]);
+    cs.get_float64(&[by_name("pinion.bearing_force")], &mut vector).unwrap();
+    cs.get_float64(&["x", "y", "z"].map(|c| vr(&format!("pinion.bearing_force_{c}"))), &mut scalars).unwrap();
+    assert_eq!(vector.map(f64::to_bits), scalars.map(f64::to_bits), "the vector is its scalars");
+    let (mut rms, mut revolutions) = ([0.0], [0]);
     cs.get_float64(&[vr("sa.rms")], &mut rms).unwrap();
+    cs.get_int32(&[vr("sa.revolutions")], &mut revolutions).unwrap();
+    assert!(revolutions[0] >= 1, "{revolutions:?}");
     cs.terminate().unwrap();
     (out, waveform, rms[0])
 }
@@ -209,7 +223,9 @@ fn fmi_rs_runs_the_fmi3_fmu_as_the_fmi2_one_bit_for_bit() {
     for (k, (x, y)) in a.iter().zip(&b).enumerate() {
         assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "step {k}: FMI 2.0 {x:?} vs FMI 3.0 {y:?}");
     }
-    // 16 ms hold no whole gear revolution after the SA's settling: the waveform is still zeros,
-    // like sa.rms.
-    assert!(waveform.iter().all(|&w| w == 0.0) && rms == 0.0, "rms {rms}");
+    // sa.waveform is the average sa.rms is the RMS of (docs/model.md §9), and not a flat line.
+    let rms_of_waveform = (waveform.iter().map(|w| w * w).sum::<f64>() / waveform.len() as f64).sqrt();
+    assert!((rms_of_waveform - rms).abs() < 1e-12 * rms && rms > 1.0, "{rms_of_waveform} vs sa.rms {rms}");
+    let (lo, hi) = waveform.iter().fold((f64::MAX, f64::MIN), |(a, b), &w| (a.min(w), b.max(w)));
+    assert!(hi - lo > rms, "the waveform varies over the revolution");
 }

@@ -1,11 +1,12 @@
-//! `export_fmu!(Model)`: one shared library with both versions' C ABI (`export_fmi2!`,
-//! `export_fmi3!`) and the one unload hook that frees the model's globals (unload.rs).
+//! `export_fmu!(Model)`: one shared library with both versions' C ABI (`__export_fmi2!`,
+//! `__export_fmi3!`, which a model crate does not call itself) and the one unload hook that frees
+//! the model's globals (unload.rs).
 
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        $crate::export_fmi2!($model);
-        $crate::export_fmi3!($model);
+        $crate::__export_fmi2!($model);
+        $crate::__export_fmi3!($model);
 
         #[allow(non_snake_case)]
         mod fmu_unload {

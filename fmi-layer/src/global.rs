@@ -1,7 +1,7 @@
 //! Lazily built globals that the library frees when it is unloaded. A `OnceLock` is never
 //! dropped, so every dlopen/dlclose of the FMU leaked its tables (about 29 KB): importers unload
 //! the library after each run, and a Monte Carlo of thousands of runs in one process grew by
-//! megabytes. `export_fmi2!` registers a hook that frees them at unload, on every platform (unload.rs).
+//! megabytes. `export_fmu!` registers a hook that frees them at unload, on every platform (unload.rs).
 
 use std::sync::atomic::{AtomicPtr, Ordering};
 

@@ -12,9 +12,9 @@ use crate::table::{EnumType, Unit, Values, VariableTable};
 pub struct Capabilities {
     /// The communication step may change from step to step.
     pub variable_step: bool,
-    /// fmi2GetFMUstate / fmi2SetFMUstate / fmi2FreeFMUstate.
+    /// Get, set and free FMU states (fmi2GetFMUstate, fmi3GetFMUState and their relatives).
     pub get_set_state: bool,
-    /// fmi2SerializeFMUstate and its relatives (needs `get_set_state`).
+    /// Serialise FMU states (fmi2SerializeFMUstate, fmi3SerializeFMUState; needs `get_set_state`).
     pub serialize_state: bool,
 }
 
@@ -90,7 +90,7 @@ pub trait CoSimulation: Sized + 'static {
     }
     /// Write outputs and calculated parameters into `values`.
     fn publish(&self, values: &mut Values);
-    /// Write what a step changes into `values`, after every fmi2DoStep. By default all of
+    /// Write what a step changes into `values`, after every step (fmi2DoStep, fmi3DoStep). By default all of
     /// `publish`; a model whose calculated parameters are fixed once it is built may skip them
     /// (they were published when it was built or restored).
     fn publish_outputs(&self, values: &mut Values) {

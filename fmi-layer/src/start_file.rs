@@ -1,7 +1,7 @@
 //! Start values shipped with an FMU in `resources/start_values.txt`, one `name = value` a line
 //! (`#` starts a comment). One binary then serves FMUs whose modelDescription.xml declares other
 //! defaults, such as the cases of a cross-check tree: the packer writes the same values into
-//! both, and the instance takes them as its defaults (also for fmi2Reset). The interface GUID
+//! both, and the instance takes them as its defaults (also for a reset). The interface GUID
 //! leaves start values out for the same reason.
 
 use crate::table::{Causality, Value, Values, VarType, Variable, VariableTable};
@@ -115,7 +115,7 @@ pub fn defaults(table: &VariableTable, overrides: &[(usize, Value)]) -> Values {
 
 /// The file's text for a list of (name, value) pairs, as the packer writes it.
 pub fn render(pairs: &[(&str, Value)]) -> String {
-    let mut s = String::from("# Start values of this FMU (read by the binary at fmi2Instantiate).\n");
+    let mut s = String::from("# Start values of this FMU (read by the binary when it is instantiated).\n");
     for (name, v) in pairs {
         let text = match v {
             Value::Real(x) => format!("{x:?}"),

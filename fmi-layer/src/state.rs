@@ -1,6 +1,6 @@
 //! Serialized model states: the model's 8-byte magic, a format version, the interface GUID, then
 //! the postcard encoding of the state (pointer-free, f64 as its 8 bytes, so a state read back is
-//! bit-identical). Version-neutral: the FMI 2.0 layer frames its `Saved` with it.
+//! bit-identical). Version-neutral: the instance frames its `Saved` with it, for FMI 2.0 and 3.0 alike.
 
 use serde::{de::DeserializeOwned, Serialize};
 

@@ -284,9 +284,13 @@ impl VariableTable {
                 ArrayLength::SizedBy(n) => {
                     let i = self.index(n);
                     let v = &self.vars()[i];
+                    // Fixed: a size that could change mid-run would need Reconfiguration Mode.
                     assert!(
-                        v.ty == VarType::Integer && v.causality == Causality::Parameter && v.min.is_some_and(|m| m >= 1.0),
-                        "array {}: its size {n} is not an Integer parameter with min >= 1",
+                        v.ty == VarType::Integer
+                            && v.causality == Causality::Parameter
+                            && v.variability == Variability::Fixed
+                            && v.min.is_some_and(|m| m >= 1.0),
+                        "array {}: its size {n} is not a fixed Integer parameter with min >= 1",
                         a.name
                     );
                     self.structural[i] = true;
@@ -309,6 +313,11 @@ impl VariableTable {
     /// The rows of array `k`'s elements (empty for an array the model fills).
     pub fn array_elements(&self, k: usize) -> &[usize] {
         &self.elements[k]
+    }
+    /// Array `k`'s unit and display unit: its own, else its first element row's.
+    pub fn array_units(&self, k: usize) -> (Option<&'static str>, Option<&'static str>) {
+        let (a, first) = (&self.arrays[k], self.elements[k].first().map(|&i| &self.vars()[i]));
+        (a.unit.or(first.and_then(|v| v.unit)), a.display_unit.or(first.and_then(|v| v.display_unit)))
     }
     /// Row `i` sizes an array: a structural parameter.
     pub fn is_structural(&self, i: usize) -> bool {

@@ -1,5 +1,5 @@
-//! The FMI 3.0 face of the layer, on the model with no physics in it: the standard's table of
-//! allowed calls for Co-Simulation without event mode (FMI 3.0 §4.2), instantiation's checks,
+//! The FMI 3.0 face of the layer, on the model with no physics in it: the standard's allowed calls
+//! for Co-Simulation without event mode (FMI 3.0 §2.3), instantiation's checks, logging,
 //! Configuration Mode, the experiment's times in fmi3EnterInitializationMode, refused values
 //! named by their FMI 3.0 function, and time as a variable.
 mod common;
@@ -26,6 +26,11 @@ fn take3() -> String {
 }
 
 fn new3(token: &str, event_mode: bool) -> fmi3Instance {
+    new3_logging(token, event_mode, true)
+}
+
+/// With earlyReturnAllowed true: allowed, and never taken.
+fn new3_logging(token: &str, event_mode: bool, logging_on: bool) -> fmi3Instance {
     let token = CString::new(token).unwrap();
     // SAFETY: NUL-terminated strings that outlive the call, and a callback of the header's type.
     unsafe {
@@ -33,9 +38,9 @@ fn new3(token: &str, event_mode: bool) -> fmi3Instance {
             c"t".as_ptr(),
             token.as_ptr(),
             std::ptr::null(),
-            false,
+            logging_on,
             event_mode,
-            false,
+            true,
             std::ptr::null_mut(),
             Some(log3),
         )
@@ -47,14 +52,25 @@ fn call3(c: fmi3Instance, f: F, g: impl FnOnce(&mut core::Instance<Counter>) -> 
     unsafe { imp::with_instance::<Counter>(c, "test", f, g) }
 }
 
-const STATES: [State; 6] =
-    [State::Instantiated, State::ConfigurationMode, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
+const STATES: [State; 7] = [
+    State::Instantiated,
+    State::ConfigurationMode,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+    State::Error,
+];
 
 #[test]
 fn the_standard_s_table_of_allowed_calls_holds() {
     let _s = serial();
     use State::*;
-    // Rows written out from the standard's table for Co-Simulation (not from the code).
+    // Rows written out from FMI 3.0 §2.3 (the states and their allowed functions) for
+    // Co-Simulation without event mode: the "FMU State Settable" super-state (every state) for
+    // reset, free and debug logging; fmi3Get in Instantiated and Configuration Mode for start
+    // values; the error state as FMI 3.0's Terminated after an error. Not from the code.
+    let settable: &[State] = &STATES;
     let expected: &[(F, &[State])] = &[
         (F::EnterConfigurationMode, &[Instantiated]),
         (F::ExitConfigurationMode, &[ConfigurationMode]),
@@ -63,10 +79,12 @@ fn the_standard_s_table_of_allowed_calls_holds() {
         (F::DoStep, &[StepComplete]),
         (F::Terminate, &[StepComplete]),
         (F::Set, &[Instantiated, ConfigurationMode, InitializationMode, StepComplete]),
-        (F::Get, &[InitializationMode, StepComplete, Terminated, Error]),
-        (F::FmuState, &[Instantiated, InitializationMode, StepComplete, Terminated, Error]),
-        (F::Reset, &STATES),
-        (F::FreeInstance, &STATES),
+        (F::Get, &[Instantiated, ConfigurationMode, InitializationMode, StepComplete, Terminated, Error]),
+        (F::FmuState, &[Instantiated, ConfigurationMode, InitializationMode, StepComplete, Terminated, Error]),
+        (F::Reset, settable),
+        (F::FreeInstance, settable),
+        (F::SetDebugLogging, settable),
+        (F::NotProvided, settable),
     ];
     let c = new3(&instantiation_token::<Counter>(), false);
     assert!(!c.is_null());
@@ -90,6 +108,19 @@ fn the_standard_s_table_of_allowed_calls_holds() {
         }
     }
     // SAFETY: from `new3`, freed once.
+    unsafe { imp::free_instance::<Counter>(c) };
+}
+
+#[test]
+fn with_logging_off_nothing_is_logged_not_even_an_error() {
+    let _s = serial();
+    take3();
+    let c = new3_logging(&instantiation_token::<Counter>(), false, false);
+    assert_eq!(call3(c, F::DoStep, |_| Status::Ok), imp::ERROR);
+    assert_eq!(take3(), "", "FMI 3.0 §2.3.1: with loggingOn = false logMessage is never called");
+    assert!(new3_logging("{not-this}", false, false).is_null());
+    assert_eq!(take3(), "");
+    // SAFETY: from `new3_logging`, freed once.
     unsafe { imp::free_instance::<Counter>(c) };
 }
 
@@ -137,7 +168,7 @@ fn a_master_s_order_of_calls_with_times_refusals_and_time_as_a_variable() {
     assert_eq!(call3(c, F::Get, |i| imp::get_float64(i, &[4], &mut [0.0; 2])), imp::ERROR);
     assert!(take3().contains("2 values asked for, but the value references hold 1"));
     assert_eq!(call3(c, F::Get, |i| imp::get_int32(i, &[4], &mut [0; 1])), imp::ERROR);
-    assert!(take3().contains("value reference 4 is y of type Real"));
+    assert!(take3().contains("value reference 4 is y of type Float64"));
     assert_eq!(call3(c, F::Get, |i| imp::no_variable_of_type(i, "fmi3GetInt8", &[])), imp::OK);
     // SAFETY: from `new3`, freed once.
     unsafe { imp::free_instance::<Counter>(c) };

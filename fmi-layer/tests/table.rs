@@ -134,10 +134,13 @@ fn arrays_resolve_their_rows_and_mark_their_size_structural() {
     assert_eq!(t.array_elements(0), &[0, 3]);
     assert!(t.array_elements(1).is_empty());
     assert_eq!((0..5).filter(|&i| t.is_structural(i)).collect::<Vec<_>>(), [4]);
-    // The arrays are part of the FMI 3.0 token, not of the 2.0 GUID.
+    // The arrays are part of the FMI 3.0 token, and each of their facts is.
     let info = Counter::info_static();
-    assert_ne!(table::interface_guid_with_arrays(info, t.vars(), t.arrays()), interface_guid(info, t.vars()));
-    assert_eq!(table::interface_guid_with_arrays(info, t.vars(), &[]), interface_guid(info, t.vars()));
+    let token = table::interface_guid_with_arrays(info, t.vars(), t.arrays());
+    assert_ne!(token, interface_guid(info, t.vars()));
+    let mut other = t.arrays().to_vec();
+    other[1].length = ArrayLength::Of(&["u"]);
+    assert_ne!(table::interface_guid_with_arrays(info, t.vars(), &other), token);
 }
 
 #[test]
@@ -147,9 +150,17 @@ fn an_array_may_not_take_a_scalar_s_value_reference() {
 }
 
 #[test]
-#[should_panic(expected = "is not an Integer parameter with min >= 1")]
+#[should_panic(expected = "is not a fixed Integer parameter with min >= 1")]
 fn an_array_is_sized_only_by_an_integer_parameter() {
     let _ = VariableTable::owning(rows_with_size()).with_arrays(&[array(10, ArrayLength::SizedBy("k"))]);
+}
+
+#[test]
+#[should_panic(expected = "is not a fixed Integer parameter with min >= 1")]
+fn an_array_is_not_sized_by_a_tunable_parameter() {
+    let mut rows = rows_with_size();
+    rows[4].variability = Variability::Tunable;
+    let _ = VariableTable::owning(rows).with_arrays(&[array(10, ArrayLength::SizedBy("n"))]);
 }
 
 #[test]

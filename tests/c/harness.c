@@ -294,7 +294,8 @@ static int load3(Api3 *api, const char *path) {
 
 /* life_cycle through FMI 3.0: the same calls in the same order, so the same outputs. */
 static int life_cycle3(const Api3 *api, const char *token, const char *name, double out[3]) {
-    fmi3Instance c = api->instantiate(name, token, NULL, false, false, false, false, NULL, 0, NULL, log3, NULL);
+    /* loggingOn: FMI 3.0 logs nothing, errors included, without it. */
+    fmi3Instance c = api->instantiate(name, token, NULL, false, true, false, false, NULL, 0, NULL, log3, NULL);
     if (!c) {
         fprintf(stderr, "fmi3InstantiateCoSimulation failed\n");
         return 1;

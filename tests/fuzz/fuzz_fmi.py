@@ -1,7 +1,9 @@
 """A fuzzer of GearDyn.fmu's C interface: random FMI 2.0 call sequences, judged against a model of
 the standard's Co-Simulation state machine written here from the standard (not from the FMU's
-code), and mutated serialized states. The same sequences drive GearDyn3.fmu through FMI 3.0
-(`--fmi 3`), judged against FMI 3.0's state machine.
+code), and mutated serialized states. Through FMI 3.0 (`--fmi 3`, GearDyn3.fmu) the same calls
+and Configuration Mode and the structural parameter's sets are judged against FMI 3.0's table,
+also written here from the standard. The fuzzer catches wrong OKs, crashes and hangs; a refusal
+of a legal call it does not judge (the FMU may refuse a value combination).
 
     .venv/bin/python tests/fuzz/fuzz_fmi.py [--seconds 20] [--seed 1] [--fmu target/fmu/GearDyn.fmu] [--fmi 2|3]
 
@@ -51,11 +53,23 @@ ALLOWED = {
     "getStatus": {STEP, TERM},  # masters read fmi2Terminated after a termination
 }
 CALLS = list(ALLOWED)
-# The FMI 3.0 Co-Simulation state machine (FMI 3.0, section 4.2, without event mode): the same
-# calls, in Step Mode for stepComplete. FMI 3.0 has no fmi2SetupExperiment (its times come with
-# fmi3EnterInitializationMode, so the sequence's setupExperiment only sets the start the next
-# enterInitializationMode passes) and no fmi2GetStatus (skipped).
-ALLOWED3 = ALLOWED | {"setupExperiment": {INST, INIT, STEP, TERM, ERR}, "getStatus": {INST, INIT, STEP, TERM, ERR}}
+# The FMI 3.0 Co-Simulation state machine (FMI 3.0, section 2.3, without event mode), written out
+# from the standard: Step Mode for stepComplete, and Configuration Mode, where only structural
+# parameters may be set; variables and FMU states may be read from Instantiated on (start values).
+# FMI 3.0 has no fmi2SetupExperiment (its times come with fmi3EnterInitializationMode, so the
+# sequence's setupExperiment only sets the start the next enterInitializationMode passes) and no
+# fmi2GetStatus (skipped). Setting the structural parameter in Instantiated is GearDyn's
+# documented leniency (fmpy sets start values there), so it is allowed here too.
+CONF = "configurationMode"
+ANY3 = {INST, CONF, INIT, STEP, TERM, ERR}
+ALLOWED3 = ALLOWED | {
+    "setupExperiment": ANY3, "getStatus": ANY3, "reset": ANY3,
+    "getReal": ANY3, "getFMUstate": ANY3, "setFMUstate": ANY3, "freeFMUstate": ANY3,
+    "serialize": ANY3, "deserialize": ANY3,
+    "enterConfigurationMode": {INST}, "exitConfigurationMode": {CONF}, "setStructural": {INST, CONF},
+}
+CALLS3 = list(ALLOWED3)
+STRUCTURAL = "sa.points_per_revolution"
 
 
 class Fmi3:
@@ -98,6 +112,9 @@ class Fmi3:
     def getStatus(self, kind):
         pass
 
+    def setStructural(self, vr, value):
+        self.s.setUInt64([vr], [value])
+
     def __getattr__(self, name):  # exitInitializationMode, terminate, reset, doStep, freeInstance
         return getattr(self.s, name)
 
@@ -113,8 +130,10 @@ def variables(md):
     return out
 
 
-def random_call(rng, reals):
-    name = rng.choice(CALLS)
+def random_call(rng, reals, calls=CALLS):
+    name = rng.choice(calls)
+    if name == "setStructural":
+        return [name, rng.choice([16, 512, 1024, 65536, 15, 70000, 2**40])]
     if name == "setupExperiment":
         return [name, rng.choice([0.0, 0.0, 0.5, -1.0])]
     if name in ("getReal", "setReal"):
@@ -147,6 +166,7 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
 
     fmi3 = md.fmiVersion == "3.0"
     allowed = ALLOWED3 if fmi3 else ALLOWED
+    structural_vr = next((v.valueReference for v in md.modelVariables if v.name == STRUCTURAL), None)
     if fmi3:
         s = Fmi3(md, fmu_dir)
     else:
@@ -158,6 +178,8 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
     for k, call in enumerate(seq):
         progress(k)
         name = call[0]
+        if name not in allowed:
+            continue  # a 3.0 call in a 2.0 run (a shared regression)
         ok_required_error = name not in ("reset",) and state not in allowed[name]
         why = f"{name} in state {state}"
         try:
@@ -244,6 +266,12 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
                 if ok_required_error:
                     violations.append(f"call {k}: OK where an error is required: {why}")
                 continue
+            elif name in ("enterConfigurationMode", "exitConfigurationMode"):
+                getattr(s.s, name)()
+            elif name == "setStructural":
+                if not 16 <= call[1] <= 65536:
+                    ok_required_error, why = True, f"setStructural = {call[1]} outside [16, 65536]"
+                s.setStructural(structural_vr, call[1])
             elif name == "getStatus":
                 if fmi3:
                     continue
@@ -253,7 +281,8 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
             # The call returned OK (or a warning).
             if ok_required_error:
                 violations.append(f"call {k}: OK where an error is required: {why}")
-            state = {"enterInitializationMode": INIT, "exitInitializationMode": STEP, "terminate": TERM, "reset": INST}.get(name, state)
+            state = {"enterInitializationMode": INIT, "exitInitializationMode": STEP, "terminate": TERM, "reset": INST,
+                     "enterConfigurationMode": CONF, "exitConfigurationMode": INST}.get(name, state)
             if name == "reset":
                 t = 0.0
             if name == "setupExperiment" or (fmi3 and name == "enterInitializationMode"):
@@ -313,16 +342,16 @@ def run_jobs(fmu, jobs):
     return results, failure
 
 
-def mutate(rng, seq, reals):
+def mutate(rng, seq, reals, calls=CALLS):
     seq = [list(c) for c in seq]
     for _ in range(rng.randrange(1, 4)):
         op = rng.randrange(3)
         if op == 0 or not seq:
-            seq.insert(rng.randrange(len(seq) + 1), random_call(rng, reals))
+            seq.insert(rng.randrange(len(seq) + 1), random_call(rng, reals, calls))
         elif op == 1:
             seq.pop(rng.randrange(len(seq)))
         else:
-            seq[rng.randrange(len(seq))] = random_call(rng, reals)
+            seq[rng.randrange(len(seq))] = random_call(rng, reals, calls)
     return seq
 
 
@@ -334,7 +363,9 @@ def fuzz(fmu, seconds, seed, replay_only=False):
     """Returns (sequences run, calls run, failures)."""
     from fmpy import read_model_description
 
-    reals = variables(read_model_description(fmu))
+    md = read_model_description(fmu)
+    reals = variables(md)
+    calls = CALLS3 if md.fmiVersion == "3.0" else CALLS
     rng = random.Random(seed)
     corpus = load_dir(CORPUS)
     fixed = load_dir(REGRESSIONS) + corpus
@@ -358,9 +389,9 @@ def fuzz(fmu, seconds, seed, replay_only=False):
         batch = []
         for _ in range(200):
             if corpus and rng.random() < 0.6:
-                batch.append(mutate(rng, rng.choice(corpus)[1], reals))
+                batch.append(mutate(rng, rng.choice(corpus)[1], reals, calls))
             else:
-                batch.append([random_call(rng, reals) for _ in range(rng.randrange(1, 40))])
+                batch.append([random_call(rng, reals, calls) for _ in range(rng.randrange(1, 40))])
     for seq, _msg in failures:
         REGRESSIONS.mkdir(parents=True, exist_ok=True)
         path = REGRESSIONS / f"failure-{abs(hash(json.dumps(seq))) % 10**10}.json"

@@ -55,8 +55,9 @@ def test_the_fmi3_life_cycle_gives_the_fmi2_outputs_bit_for_bit_and_threads_agre
     assert re.search(r"outputs \S+ \S+ \S+", two).group(0) == re.search(r"outputs \S+ \S+ \S+", three).group(0)
     assert "bit-identical to serial" in run(harness3 + ["threads3", "8"])
     # And each version refuses the other's token.
-    out = subprocess.run(harness[:2] + [harness3[2], "lifecycle"], capture_output=True, text=True, timeout=60)
-    assert out.returncode != 0 and "does not match" in out.stderr
+    for cmd in (harness[:2] + [harness3[2], "lifecycle"], harness3[:2] + [harness[2], "lifecycle3"]):
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+        assert out.returncode != 0 and "does not match" in out.stderr, cmd
 
 
 def test_fmi3_reload_cycles_do_not_grow_the_resident_set(harness3):

@@ -144,17 +144,20 @@ _ALIVE = []
 
 
 def slave(md, unzipdir, name="t", **kw):
+    # FMI 3.0: with loggingOn = false the FMU logs nothing at all, errors included.
     log = Log()
     _ALIVE.append(log)
     s = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="GearDyn", instanceName=name)
-    s.instantiate(logMessage=log, **kw)
+    s.instantiate(logMessage=log, **({"loggingOn": True} | kw))
     return s, log
 
 
-def initialised(md, unzipdir, name="t"):
+def initialised(md, unzipdir, name="t", seed=None):
     s, log = slave(md, unzipdir, name)
     s.enterInitializationMode(startTime=0.0)
     s.setFloat64([vr(md, "fault.diameter"), vr(md, "sa.settle_time")], [3e-3, 0.02])
+    if seed is not None:
+        s.setInt32([vr(md, "seed")], [seed])
     s.exitInitializationMode()
     return s, log
 
@@ -195,6 +198,12 @@ def test_the_state_machine_refuses_out_of_order_calls_and_the_instance_stays_usa
     with pytest.raises(FMICallException):
         s.setFloat64([vr(md3, "module")], [3e-3])
     assert "fixed parameter" in log.text() and "fmi3ExitInitializationMode" in log.text()
+    with pytest.raises(FMICallException):
+        s.setUInt64([points], [2**64 - 1])
+    assert f"sa.points_per_revolution = {2**64 - 1} is out of range: allowed [16, 65536]" in log.text()
+    with pytest.raises(FMICallException):
+        s.setUInt64([points], [512])
+    assert "sa.points_per_revolution is a structural parameter: it can be set only in Configuration Mode" in log.lines[-1][2]
     # Asking for the wrong number of values is refused; the right number works.
     with pytest.raises(FMICallException):
         s.getFloat64([vr(md3, "sa.waveform")], nValues=1024)
@@ -213,11 +222,28 @@ def test_the_state_machine_refuses_out_of_order_calls_and_the_instance_stays_usa
     s.freeInstance()
 
 
-@pytest.mark.parametrize("kw, why", [({"eventModeUsed": True}, "eventModeUsed = true"), ({"earlyReturnAllowed": True}, "earlyReturnAllowed = true")])
-def test_event_mode_and_early_return_are_refused_at_instantiation(md3, unzip3, kw, why):
+def test_event_mode_is_refused_at_instantiation_and_early_return_is_allowed_but_never_taken(md3, unzip3):
     with pytest.raises(Exception, match="Failed to instantiate"):
-        slave(md3, unzip3, **kw)
-    assert why in _ALIVE[-1].text()
+        slave(md3, unzip3, eventModeUsed=True)
+    assert "eventModeUsed = true" in _ALIVE[-1].text()
+    r = simulate_fmu(str(FMUS / "GearDyn3.fmu"), stop_time=0.01, output_interval=1e-3, early_return_allowed=True, output=["mesh.force"])
+    assert len(r) == 11 and np.allclose(r["time"], np.arange(11) * 1e-3)
+
+
+def test_with_logging_off_nothing_is_logged_and_set_debug_logging_switches_the_named_categories(md3, unzip3):
+    s, log = slave(md3, unzip3, loggingOn=False)
+    with pytest.raises(FMICallException):
+        s.exitInitializationMode()
+    assert log.lines == [], "FMI 3.0: with loggingOn = false the logMessage callback is never called"
+    s.setDebugLogging(True, ["logStatusError"])
+    with pytest.raises(FMICallException):
+        s.exitInitializationMode()
+    assert [c for _, c, _ in log.lines] == ["logStatusError"]
+    s.setDebugLogging(False, ["logStatusError"])
+    with pytest.raises(FMICallException):
+        s.exitInitializationMode()
+    assert len(log.lines) == 1
+    s.freeInstance()
 
 
 def test_a_wrong_instantiation_token_is_refused(md3, unzip3):
@@ -225,7 +251,7 @@ def test_a_wrong_instantiation_token_is_refused(md3, unzip3):
     _ALIVE.append(log)
     s = FMU3Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=unzip3, modelIdentifier="GearDyn", instanceName="t")
     with pytest.raises(Exception, match="Failed to instantiate"):
-        s.instantiate(logMessage=log)
+        s.instantiate(logMessage=log, loggingOn=True)
     assert "instantiationToken" in log.text() and md3.guid in log.text()
 
 
@@ -245,7 +271,14 @@ def test_fmu_states_restore_bit_exactly_and_crafted_bytes_are_refused(md3, unzip
     other.setFMUState(restored)
     third, _ = steps(other, md3, t, 2000)
     assert np.array_equal(reference, third)
-    for crafted, why in [(data[:-3], "corrupt FMU state"), (b"XXXXXXXX" + data[8:], "bad magic"), (data[:20], "truncated")]:
+    # The FMI state byte follows the magic, the format version and the GUID: FMI 2.0's StepFailed
+    # (3) is no FMI 3.0 state; restored, it would leave the instance where nothing is allowed.
+    guid = read_model_description(str(FMUS / "GearDyn.fmu")).guid
+    at = 16 + len(guid)
+    assert data[at] == 2, "Step Mode"
+    step_failed = data[:at] + bytes([3]) + data[at + 1:]
+    for crafted, why in [(data[:-3], "corrupt FMU state"), (b"XXXXXXXX" + data[8:], "bad magic"), (data[:20], "truncated"),
+                         (step_failed, "StepFailed is not one of this FMU's fmi3 states")]:
         with pytest.raises(FMICallException):
             other.deserializeFMUState(crafted)
         assert why in other_log.text()
@@ -258,17 +291,51 @@ def test_fmu_states_restore_bit_exactly_and_crafted_bytes_are_refused(md3, unzip
         x.freeInstance()
 
 
+def test_a_state_serialised_by_either_version_is_read_back_by_the_other(md3, unzip3):
+    # One Saved layout and the 2.0 GUID in both (docs/model-choices.md): a master can move a run.
+    from conftest import slave as slave2
+    from conftest import vr as vr2
+
+    md2 = read_model_description(str(FMUS / "GearDyn.fmu"))
+    s2, _ = slave2(md2, extract(str(FMUS / "GearDyn.fmu")), "two")
+    s2.setupExperiment(startTime=0.0)
+    s2.enterInitializationMode()
+    s2.setReal([vr2(md2, "fault.diameter"), vr2(md2, "sa.settle_time")], [3e-3, 0.02])
+    s2.exitInitializationMode()
+    t = 0.0
+    for _ in range(500):
+        s2.doStep(currentCommunicationPoint=t, communicationStepSize=3e-5)
+        t += 3e-5
+    bytes2 = s2.serializeFMUstate(s2.getFMUstate())
+    s3, _ = initialised(md3, unzip3, "three")
+    s3.setFMUState(s3.deserializeFMUState(bytes2))
+    after3, _ = steps(s3, md3, t, 300)
+    names = ["vibration.acceleration_y", "sa.rms", "sensor.acceleration"]
+    after2 = []
+    for _ in range(300):
+        s2.doStep(currentCommunicationPoint=t, communicationStepSize=3e-5)
+        t += 3e-5
+        after2.append(s2.getReal([vr2(md2, n) for n in names]))
+    assert np.array_equal(after3, np.array(after2))
+    back = s2.deSerializeFMUstate(s3.serializeFMUState(s3.getFMUState()))
+    s2.setFMUstate(back)
+    s2.terminate()
+    s3.terminate()
+
+
 def test_instances_in_threads_give_their_runs_alone(md3, unzip3):
+    # Two different gear pairs (seeds), so a value leaking between instances would show.
     alone = []
     for k in range(2):
-        s, _ = initialised(md3, unzip3, f"alone{k}")
+        s, _ = initialised(md3, unzip3, f"alone{k}", seed=k + 1)
         alone.append(steps(s, md3, 0.0, 1500)[0])
         s.terminate()
         s.freeInstance()
+    assert not np.array_equal(alone[0], alone[1])
     results = [None, None]
 
     def run(k):
-        s, _ = initialised(md3, unzip3, f"thread{k}")
+        s, _ = initialised(md3, unzip3, f"thread{k}", seed=k + 1)
         results[k] = steps(s, md3, 0.0, 1500)[0]
         s.terminate()
         s.freeInstance()

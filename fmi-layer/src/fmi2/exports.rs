@@ -1,4 +1,4 @@
-//! The C ABI: `export_fmi2!(Model)` defines every function of the FMI 2.0 common,
+//! The C ABI: `__export_fmi2!(Model)`, which `export_fmu!` invokes, defines every function of the FMI 2.0 common,
 //! Co-Simulation and Model Exchange interfaces for one model type. Each wrapper only converts
 //! pointers and hands over to `instance`; each is checked at compile time against the header's
 //! function typedef (`let _: fmi2DoStepTYPE = Some(fmi2DoStep);`). Model Exchange functions
@@ -7,7 +7,7 @@
 
 #[macro_export]
 #[doc(hidden)]
-macro_rules! export_fmi2 {
+macro_rules! __export_fmi2 {
     ($model:ty) => {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         pub mod fmi2_exports {
@@ -32,19 +32,7 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
                 with_instance::<M>(c, "fmi2SetDebugLogging", F::SetDebugLogging, |i| {
                     // SAFETY: `cats` points to `n` category strings (n = 0 may be NULL), as fmi2SetDebugLogging defines.
-                    let Some(cats) = (unsafe { imp::slice(cats, n) }) else { return status(i.null_argument("fmi2SetDebugLogging")) };
-                    let mut names = Vec::with_capacity(n);
-                    for &p in cats {
-                        if p.is_null() {
-                            return status(i.null_argument("fmi2SetDebugLogging"));
-                        }
-                        // SAFETY: `p` is non-NULL (checked above) and, by the standard, a NUL-terminated category name.
-                        match unsafe { std::ffi::CStr::from_ptr(p) }.to_str() {
-                            Ok(s) => names.push(s),
-                            Err(_) => return status(i.report("fmi2SetDebugLogging", "category is not UTF-8")),
-                        }
-                    }
-                    imp::set_debug_logging(i, on != 0, &names)
+                    status(unsafe { $crate::instance::set_debug_logging_from(i, "fmi2SetDebugLogging", on != 0, n, cats) })
                 })
             }
 
@@ -131,63 +119,20 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-                with_instance::<M>(c, "fmi2SerializedFMUstateSize", F::FmuState, |i| {
-                    if let Err(s) = imp::require_serialize(i, "fmi2SerializedFMUstateSize") {
-                        return status(s);
-                    }
-                    if size.is_null() {
-                        return status(i.null_argument("fmi2SerializedFMUstateSize"));
-                    }
-                    // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
-                    match unsafe { imp::serialize::<M>(s) } {
-                        Ok(b) => {
-                            // SAFETY: `size` is non-NULL (checked above) and points to the importer's size_t.
-                            unsafe { *size = b.len() };
-                            OK
-                        }
-                        Err(e) => status(i.report("fmi2SerializedFMUstateSize", &e)),
-                    }
-                })
+                // SAFETY: `s` is NULL or a state this FMU handed out and the importer has not freed; `size` is NULL or the importer's size_t.
+                with_instance::<M>(c, "fmi2SerializedFMUstateSize", F::FmuState, |i| status(unsafe { $crate::instance::serialized_size(i, "fmi2SerializedFMUstateSize", s, size) }))
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
-                with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| {
-                    if let Err(s) = imp::require_serialize(i, "fmi2SerializeFMUstate") {
-                        return status(s);
-                    }
-                    // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
-                    match unsafe { imp::serialize::<M>(s) } {
-                    Ok(b) if b.len() <= size && !buf.is_null() => {
-                        // SAFETY: `buf` is non-NULL with room for `size` >= b.len() bytes (the match guard), and the importer's buffer cannot overlap our freshly allocated one.
-                        unsafe { std::ptr::copy_nonoverlapping(b.as_ptr() as *const fmi2Byte, buf, b.len()) };
-                        OK
-                    }
-                    Ok(b) => status(i.report("fmi2SerializeFMUstate", &format!("buffer of {size} bytes is too small: {} needed", b.len()))),
-                    Err(e) => status(i.report("fmi2SerializeFMUstate", &e)),
-                }})
+                // SAFETY: `s` as above; `buf` is NULL or the importer's buffer of `size` bytes (fmi2Byte is a C char, one byte).
+                with_instance::<M>(c, "fmi2SerializeFMUstate", F::FmuState, |i| status(unsafe { $crate::instance::serialize_into(i, "fmi2SerializeFMUstate", s, buf as *mut u8, size) }))
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
-                with_instance::<M>(c, "fmi2DeSerializeFMUstate", F::FmuState, |i| {
-                    if let Err(s) = imp::require_serialize(i, "fmi2DeSerializeFMUstate") {
-                        return status(s);
-                    }
-                    // SAFETY: `buf` holds `size` bytes (size = 0 may be NULL), as fmi2DeSerializeFMUstate defines.
-                    let Some(bytes) = (unsafe { imp::slice(buf as *const u8, size) }) else { return status(i.null_argument("fmi2DeSerializeFMUstate")) };
-                    if s.is_null() {
-                        return status(i.null_argument("fmi2DeSerializeFMUstate"));
-                    }
-                    match imp::deserialize::<M>(bytes) {
-                        Ok(saved) => {
-                            // SAFETY: `s` is non-NULL (checked above) and points to the importer's FMUstate slot.
-                            unsafe { *s = i.own_state(saved) };
-                            OK
-                        }
-                        Err(e) => status(i.report("fmi2DeSerializeFMUstate", &e)),
-                    }
-                })
+                // SAFETY: `buf` is NULL or holds `size` bytes; `s` is NULL or the importer's FMUstate slot.
+                with_instance::<M>(c, "fmi2DeSerializeFMUstate", F::FmuState, |i| status(unsafe { $crate::instance::deserialize_into(i, "fmi2DeSerializeFMUstate", buf as *const u8, size, s) }))
             }
 
             #[no_mangle]

@@ -10,7 +10,7 @@ use super::state_machine::Function;
 use crate::instance::{self as core, Ints, Rules, Sink, Status};
 use crate::model::CoSimulation;
 
-pub use crate::instance::{cstr, deserialize, guarded, require_serialize, serialize, slice, slice_mut, Instance, Saved, State};
+pub use crate::instance::{cstr, guarded, require_serialize, serialize, slice, slice_mut, Instance, Saved, State};
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
@@ -22,8 +22,16 @@ pub fn status(s: Status) -> fmi2Status {
     s as i32 as fmi2Status
 }
 
-/// FMI 3.0 is what FMI 2.0's rules differ from: no arrays, and no structural parameters.
-const RULES: Rules = Rules { arrays: false, structural_in_initialization: true, time: None };
+/// FMI 2.0's rules: no arrays, no structural parameters, no time variable, errors always logged.
+const RULES: Rules = Rules {
+    prefix: "fmi2",
+    arrays: false,
+    structural_in_initialization: true,
+    time: None,
+    states: &[State::Instantiated, State::InitializationMode, State::StepComplete, State::StepFailed, State::Terminated, State::Error],
+    errors_always_logged: true,
+    type_name: |t, _| format!("{t:?}"),
+};
 
 type Logger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
 
@@ -227,4 +235,9 @@ pub fn get_status_kind<M: CoSimulation>(inst: &mut Instance<M>, func: &str, kind
 
 pub fn unsupported<M: CoSimulation>(inst: &mut Instance<M>, func: &str, why: &str) -> fmi2Status {
     status(core::unsupported(inst, func, why))
+}
+
+/// A state from serialised bytes, checked against this version's states.
+pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, String> {
+    core::deserialize::<M>(bytes, &RULES)
 }

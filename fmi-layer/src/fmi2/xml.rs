@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use crate::model::ModelInfo;
-use crate::table::{esc, num, Causality, Start, VarType, Variability, Variable};
+use crate::table::{esc, Causality, Start, VarType, Variable};
 use crate::xml_parts;
 
 /// modelDescription.xml for FMI 2.0 Co-Simulation.
@@ -52,12 +52,7 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
             Causality::Input => "input",
             Causality::Output => "output",
         };
-        let var = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        };
+        let var = xml_parts::variability(v.variability);
         let _ = writeln!(w, "    <!-- {} -->", i + 1);
         let _ = writeln!(
             w,
@@ -77,27 +72,9 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> String {
         if let Some(u) = v.display_unit {
             let _ = write!(attrs, r#" displayUnit="{}""#, esc(u));
         }
-        let int_like = matches!(v.ty, VarType::Integer | VarType::Enumeration(_));
-        for (k, b) in [("min", v.min), ("max", v.max)] {
-            if let Some(b) = b {
-                let text = if int_like { format!("{}", b as i64) } else { num(b) };
-                let _ = write!(attrs, r#" {k}="{text}""#);
-            }
-        }
-        match v.start {
-            Start::Real(s) => {
-                let _ = write!(attrs, r#" start="{}""#, num(s));
-            }
-            Start::Integer(s) => {
-                let _ = write!(attrs, r#" start="{s}""#);
-            }
-            Start::Boolean(s) => {
-                let _ = write!(attrs, r#" start="{s}""#);
-            }
-            Start::String(s) => {
-                let _ = write!(attrs, r#" start="{}""#, esc(s));
-            }
-            Start::None => {}
+        attrs.push_str(&xml_parts::range_and_start(v));
+        if let Start::String(s) = v.start {
+            let _ = write!(attrs, r#" start="{}""#, esc(s));
         }
         let tag = match v.ty {
             VarType::Real => "Real",

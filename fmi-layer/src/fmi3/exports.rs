@@ -1,4 +1,4 @@
-//! The C ABI: `export_fmi3!(Model)` defines every function of the FMI 3.0 headers for one model
+//! The C ABI: `__export_fmi3!(Model)`, which `export_fmu!` invokes, defines every function of the FMI 3.0 headers for one model
 //! type. Each wrapper only converts pointers and hands over to `instance`; each is checked at
 //! compile time against the header's function typedef (`let _: fmi3DoStepTYPE =
 //! Some(fmi3DoStep);`). The functions of Model Exchange, Scheduled Execution, clocks, event mode
@@ -7,7 +7,7 @@
 
 #[doc(hidden)]
 #[macro_export]
-macro_rules! export_fmi3 {
+macro_rules! __export_fmi3 {
     ($model:ty) => {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         pub mod fmi3_exports {
@@ -27,16 +27,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3SetDebugLogging(c: fmi3Instance, on: fmi3Boolean, n: usize, cats: *const fmi3String) -> fmi3Status {
                 with_instance::<M>(c, "fmi3SetDebugLogging", F::SetDebugLogging, |i| {
                     // SAFETY: `cats` points to `n` category strings (n = 0 may be NULL), as fmi3SetDebugLogging defines.
-                    let Some(cats) = (unsafe { imp::slice(cats, n) }) else { return i.null_argument("fmi3SetDebugLogging") };
-                    let mut names = Vec::with_capacity(n);
-                    for &p in cats {
-                        // SAFETY: each entry is NULL or, by the standard, a NUL-terminated category name.
-                        match unsafe { imp::cstr(p) } {
-                            Some(s) => names.push(s),
-                            None => return i.report("fmi3SetDebugLogging", "a category is NULL or not UTF-8"),
-                        }
-                    }
-                    $crate::instance::set_debug_logging(i, "fmi3SetDebugLogging", on, &names)
+                    unsafe { $crate::instance::set_debug_logging_from(i, "fmi3SetDebugLogging", on, n, cats) }
                 })
             }
 
@@ -65,11 +56,11 @@ macro_rules! export_fmi3 {
                 _token: fmi3String,
                 _resources: fmi3String,
                 _visible: fmi3Boolean,
-                _logging_on: fmi3Boolean,
+                logging_on: fmi3Boolean,
                 env: fmi3InstanceEnvironment,
                 log: fmi3LogMessageCallback,
             ) -> fmi3Instance {
-                $crate::fmi3::instance::refuse_interface(env, log, "fmi3InstantiateModelExchange", "Model Exchange")
+                $crate::fmi3::instance::refuse_interface(env, log, logging_on, "fmi3InstantiateModelExchange", "Model Exchange")
             }
 
             #[no_mangle]
@@ -78,14 +69,14 @@ macro_rules! export_fmi3 {
                 _token: fmi3String,
                 _resources: fmi3String,
                 _visible: fmi3Boolean,
-                _logging_on: fmi3Boolean,
+                logging_on: fmi3Boolean,
                 env: fmi3InstanceEnvironment,
                 log: fmi3LogMessageCallback,
                 _clock_update: fmi3ClockUpdateCallback,
                 _lock: fmi3LockPreemptionCallback,
                 _unlock: fmi3UnlockPreemptionCallback,
             ) -> fmi3Instance {
-                $crate::fmi3::instance::refuse_interface(env, log, "fmi3InstantiateScheduledExecution", "Scheduled Execution")
+                $crate::fmi3::instance::refuse_interface(env, log, logging_on, "fmi3InstantiateScheduledExecution", "Scheduled Execution")
             }
 
             #[no_mangle]
@@ -175,7 +166,17 @@ macro_rules! export_fmi3 {
             $crate::__fmi3_setter!(fmi3SetInt32, fmi3Int32, set_int32);
             $crate::__fmi3_setter!(fmi3SetInt64, fmi3Int64, set_int64);
             $crate::__fmi3_setter!(fmi3SetUInt64, fmi3UInt64, set_uint64);
-            $crate::__fmi3_setter!(fmi3SetBoolean, fmi3Boolean, set_boolean);
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi3SetBoolean(c: fmi3Instance, vr: *const fmi3ValueReference, n: usize, val: *const fmi3Boolean, nv: usize) -> fmi3Status {
+                // The values are read as bytes (fmi3Boolean is a C bool, one byte): a byte other
+                // than 0 or 1 is not a valid Rust bool, and an importer's array may hold one.
+                // SAFETY: `vr` holds `n` and `val` `nv` one-byte elements, as the standard defines; slice refuses NULL with a non-zero count.
+                with_instance::<M>(c, "fmi3SetBoolean", F::Set, |i| match (unsafe { imp::slice(vr, n) }, unsafe { imp::slice(val as *const u8, nv) }) {
+                    (Some(vr), Some(val)) => imp::set_boolean(i, vr, &val.iter().map(|&b| b != 0).collect::<Vec<bool>>()),
+                    _ => i.null_argument("fmi3SetBoolean"),
+                })
+            }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetString(c: fmi3Instance, vr: *const fmi3ValueReference, n: usize, val: *const fmi3String, nv: usize) -> fmi3Status {
@@ -239,64 +240,20 @@ macro_rules! export_fmi3 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializedFMUStateSize(c: fmi3Instance, s: fmi3FMUState, size: *mut usize) -> fmi3Status {
-                with_instance::<M>(c, "fmi3SerializedFMUStateSize", F::FmuState, |i| {
-                    if let Err(s) = imp::require_serialize(i, "fmi3SerializedFMUStateSize") {
-                        return s;
-                    }
-                    if size.is_null() {
-                        return i.null_argument("fmi3SerializedFMUStateSize");
-                    }
-                    // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
-                    match unsafe { imp::serialize::<M>(s) } {
-                        Ok(b) => {
-                            // SAFETY: `size` is non-NULL (checked above) and points to the importer's size_t.
-                            unsafe { *size = b.len() };
-                            $crate::instance::Status::Ok
-                        }
-                        Err(e) => i.report("fmi3SerializedFMUStateSize", &e),
-                    }
-                })
+                // SAFETY: `s` is NULL or a state this FMU handed out and the importer has not freed; `size` is NULL or the importer's size_t.
+                with_instance::<M>(c, "fmi3SerializedFMUStateSize", F::FmuState, |i| unsafe { $crate::instance::serialized_size(i, "fmi3SerializedFMUStateSize", s, size) })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializeFMUState(c: fmi3Instance, s: fmi3FMUState, buf: *mut fmi3Byte, size: usize) -> fmi3Status {
-                with_instance::<M>(c, "fmi3SerializeFMUState", F::FmuState, |i| {
-                    if let Err(s) = imp::require_serialize(i, "fmi3SerializeFMUState") {
-                        return s;
-                    }
-                    // SAFETY: `s` is NULL (checked inside) or a state this FMU handed out and the importer has not freed.
-                    match unsafe { imp::serialize::<M>(s) } {
-                        Ok(b) if b.len() <= size && !buf.is_null() => {
-                            // SAFETY: `buf` is non-NULL with room for `size` >= b.len() bytes (the match guard), and the importer's buffer cannot overlap our freshly allocated one.
-                            unsafe { std::ptr::copy_nonoverlapping(b.as_ptr(), buf, b.len()) };
-                            $crate::instance::Status::Ok
-                        }
-                        Ok(b) => i.report("fmi3SerializeFMUState", &format!("buffer of {size} bytes is too small: {} needed", b.len())),
-                        Err(e) => i.report("fmi3SerializeFMUState", &e),
-                    }
-                })
+                // SAFETY: `s` as above; `buf` is NULL or the importer's buffer of `size` bytes.
+                with_instance::<M>(c, "fmi3SerializeFMUState", F::FmuState, |i| unsafe { $crate::instance::serialize_into(i, "fmi3SerializeFMUState", s, buf, size) })
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DeserializeFMUState(c: fmi3Instance, buf: *const fmi3Byte, size: usize, s: *mut fmi3FMUState) -> fmi3Status {
-                with_instance::<M>(c, "fmi3DeserializeFMUState", F::FmuState, |i| {
-                    if let Err(s) = imp::require_serialize(i, "fmi3DeserializeFMUState") {
-                        return s;
-                    }
-                    // SAFETY: `buf` holds `size` bytes (size = 0 may be NULL), as fmi3DeserializeFMUState defines.
-                    let Some(bytes) = (unsafe { imp::slice(buf, size) }) else { return i.null_argument("fmi3DeserializeFMUState") };
-                    if s.is_null() {
-                        return i.null_argument("fmi3DeserializeFMUState");
-                    }
-                    match imp::deserialize::<M>(bytes) {
-                        Ok(saved) => {
-                            // SAFETY: `s` is non-NULL (checked above) and points to the importer's FMUState slot.
-                            unsafe { *s = i.own_state(saved) };
-                            $crate::instance::Status::Ok
-                        }
-                        Err(e) => i.report("fmi3DeserializeFMUState", &e),
-                    }
-                })
+                // SAFETY: `buf` is NULL or holds `size` bytes; `s` is NULL or the importer's FMUState slot.
+                with_instance::<M>(c, "fmi3DeserializeFMUState", F::FmuState, |i| unsafe { $crate::instance::deserialize_into(i, "fmi3DeserializeFMUState", buf, size, s) })
             }
 
             // What this FMU does not provide: refused in any state with a log line saying why.

@@ -12,7 +12,7 @@ use super::state_machine::Function;
 use crate::instance::{self as core, Ints, Rules, Sink, Status};
 use crate::model::CoSimulation;
 
-pub use crate::instance::{cstr, deserialize, guarded, require_serialize, serialize, slice, slice_mut, Instance, Saved, State};
+pub use crate::instance::{cstr, guarded, require_serialize, serialize, slice, slice_mut, Instance, Saved, State};
 
 pub const OK: fmi3Status = fmi3Status_fmi3OK;
 pub const ERROR: fmi3Status = fmi3Status_fmi3Error;
@@ -25,7 +25,29 @@ pub fn status(s: Status) -> fmi3Status {
 /// Arrays are variables; structural parameters only before initialisation (FMI 3.0 §2.4.7.4);
 /// time is a variable.
 fn rules<M: CoSimulation>() -> Rules {
-    Rules { arrays: true, structural_in_initialization: false, time: Some(time_vr(M::table())) }
+    use State::*;
+    Rules {
+        prefix: "fmi3",
+        arrays: true,
+        structural_in_initialization: false,
+        time: Some(time_vr(M::table())),
+        states: &[Instantiated, ConfigurationMode, InitializationMode, StepComplete, Terminated, Error],
+        errors_always_logged: false,
+        type_name,
+    }
+}
+
+/// FMI 3.0's name of a row's type.
+fn type_name(t: crate::VarType, structural: bool) -> String {
+    use crate::VarType::*;
+    match t {
+        Real => "Float64".into(),
+        Integer if structural => "UInt64".into(),
+        Integer => "Int32".into(),
+        Boolean => "Boolean".into(),
+        String => "String".into(),
+        Enumeration(e) => format!("Enumeration {e} (Int64)"),
+    }
 }
 
 /// The value reference of the independent variable `time`: 0 when no row has it, else one past
@@ -98,10 +120,11 @@ pub unsafe fn instantiate<M: CoSimulation>(
             inst.error(&format!("{F}: instanceName must be a non-empty string"));
             return std::ptr::null_mut();
         }
-        if event_mode_used || early_return_allowed {
-            inst.error(&format!(
-                "{F}: eventModeUsed = {event_mode_used}, earlyReturnAllowed = {early_return_allowed}: this FMU has neither event mode nor early return (both must be false)"
-            ));
+        // hasEventMode is false, so the importer may not use it. earlyReturnAllowed only says the
+        // importer could take an early return: this FMU never returns early.
+        let _ = early_return_allowed;
+        if event_mode_used {
+            inst.error(&format!("{F}: eventModeUsed = true, but this FMU has no event mode (hasEventMode = false)"));
             return std::ptr::null_mut();
         }
         let expected = instantiation_token::<M>();
@@ -113,9 +136,16 @@ pub unsafe fn instantiate<M: CoSimulation>(
                 return std::ptr::null_mut();
             }
         }
-        // FMI 3.0 gives the resources folder as a native path (ending in a separator), not a URI.
+        // FMI 3.0 gives the resources folder as a native path (ending in a separator); a file URI,
+        // as some importers pass, is read as one.
         // SAFETY: resourcePath is NULL or a NUL-terminated string (the function's contract).
-        let location = unsafe { cstr(resource_path) }.filter(|p| !p.is_empty()).map(std::path::PathBuf::from);
+        let location = unsafe { cstr(resource_path) }.filter(|p| !p.is_empty()).and_then(|p| {
+            if p.starts_with("file:") {
+                crate::start_file::uri_to_path(p)
+            } else {
+                Some(std::path::PathBuf::from(p))
+            }
+        });
         if inst.use_resources(F, location) {
             inst.into_raw()
         } else {
@@ -202,8 +232,20 @@ pub fn set_int64<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[i
 }
 
 pub fn set_uint64<M: CoSimulation>(inst: &mut Instance<M>, vrs: &[u32], vals: &[u64]) -> Status {
-    // A value beyond i64 is beyond every row's range: it is refused there, by name.
-    let wide: Vec<i64> = vals.iter().map(|&x| i64::try_from(x).unwrap_or(i64::MAX)).collect();
+    // Every row's range lies within i32: a larger value is refused by name, as it was given.
+    for (&vr, &x) in vrs.iter().zip(vals) {
+        if i32::try_from(x).is_err() {
+            let table = M::table();
+            let Some(i) = table.index_of_vr(vr) else { break };
+            let v = &table.vars()[i];
+            return inst.error(&format!(
+                "fmi3SetUInt64: {} = {x} is out of range: allowed {}; the value was not set",
+                v.name,
+                v.range_text()
+            ));
+        }
+    }
+    let wide: Vec<i64> = vals.iter().map(|&x| x as i64).collect();
     core::set_integer(inst, "fmi3SetUInt64", Ints::Structural, vrs, &wide)
 }
 
@@ -225,22 +267,41 @@ pub fn no_variable_of_type<M: CoSimulation>(inst: &mut Instance<M>, func: &str, 
         None => Status::Ok,
         Some(&vr) => {
             let table = M::table();
-            let what = table
-                .index_of_vr(vr)
-                .map(|i| format!("{} of type {:?}", table.vars()[i].name, table.vars()[i].ty))
-                .or_else(|| table.index_of_array_vr(vr).map(|k| format!("{}, an array of type Float64", table.arrays()[k].name)))
-                .unwrap_or_else(|| "unknown".into());
+            let what = if vr == time_vr(table) {
+                "time, the independent variable, of type Float64".to_string()
+            } else {
+                table
+                    .index_of_vr(vr)
+                    .map(|i| format!("{} of type {}", table.vars()[i].name, inst.type_name(i)))
+                    .or_else(|| table.index_of_array_vr(vr).map(|k| format!("{}, an array of type Float64", table.arrays()[k].name)))
+                    .unwrap_or_else(|| "unknown".into())
+            };
             inst.error(&format!("{func}: value reference {vr} is {what}; this FMU has no variable of this type"))
         }
     }
 }
 
-/// An instantiate function of an interface this FMU does not provide: logged, and NULL.
-pub fn refuse_interface(env: fmi3InstanceEnvironment, log: fmi3LogMessageCallback, func: &str, interface: &str) -> fmi3Instance {
+/// An instantiate function of an interface this FMU does not provide: logged (with loggingOn),
+/// and NULL.
+pub fn refuse_interface(
+    env: fmi3InstanceEnvironment,
+    log: fmi3LogMessageCallback,
+    logging_on: bool,
+    func: &str,
+    interface: &str,
+) -> fmi3Instance {
     guarded(std::ptr::null_mut(), || {
+        if !logging_on {
+            return std::ptr::null_mut();
+        }
         let text =
             std::ffi::CString::new(format!("{func}: not supported: this FMU is Co-Simulation only, not {interface}")).unwrap_or_default();
         Logger3 { callback: log, env }.emit(Status::Error, c"logStatusError", &text);
         std::ptr::null_mut()
     })
+}
+
+/// A state from serialised bytes, checked against this version's states.
+pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, String> {
+    core::deserialize::<M>(bytes, &rules::<M>())
 }

@@ -5,17 +5,8 @@
 use std::fmt::Write;
 
 use crate::model::ModelInfo;
-use crate::table::{esc, num, ArrayLength, Causality, Start, VarType, Variability, Variable, VariableTable};
+use crate::table::{esc, ArrayLength, Causality, Start, VarType, Variable, VariableTable};
 use crate::xml_parts;
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
 
 /// The declared type that carries a Float64's unit and display unit. FMI 3.0 lets a variable name
 /// them itself too, but importers differ there (fmi-rs 0.8 reads them only from a type), while
@@ -55,9 +46,9 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
     // The unit pairs of the Float64 variables, in order of first use: one Float64Type each.
     let mut floats: Vec<(&str, Option<&str>)> = vec![];
     let pairs = vars.iter().filter(|v| v.ty == VarType::Real).filter_map(|v| v.unit.map(|u| (u, v.display_unit)));
-    let array_pairs = table.arrays().iter().enumerate().filter_map(|(k, a)| {
-        let first = table.array_elements(k).first().map(|&i| &vars[i]);
-        a.unit.or(first.and_then(|v| v.unit)).map(|u| (u, a.display_unit.or(first.and_then(|v| v.display_unit))))
+    let array_pairs = (0..table.arrays().len()).filter_map(|k| match table.array_units(k) {
+        (Some(u), d) => Some((u, d)),
+        (None, _) => None,
     });
     for p in has_seconds.then_some(("s", None)).into_iter().chain(pairs).chain(array_pairs) {
         if !floats.contains(&p) {
@@ -110,7 +101,7 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
             esc(v.name),
             v.vr,
             esc(v.description),
-            variability(v.variability)
+            xml_parts::variability(v.variability)
         );
         if let Some(init) = v.initial() {
             let _ = write!(attrs, r#" initial="{init}""#);
@@ -124,39 +115,19 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable, vars: &[Variab
             }
             _ => {}
         }
-        let int_like = matches!(v.ty, VarType::Integer | VarType::Enumeration(_));
-        for (k, b) in [("min", v.min), ("max", v.max)] {
-            if let Some(b) = b {
-                let text = if int_like { format!("{}", b as i64) } else { num(b) };
-                let _ = write!(attrs, r#" {k}="{text}""#);
-            }
-        }
-        match v.start {
-            Start::Real(s) => {
-                let _ = write!(attrs, r#" start="{}""#, num(s));
-            }
-            Start::Integer(s) => {
-                let _ = write!(attrs, r#" start="{s}""#);
-            }
-            Start::Boolean(s) => {
-                let _ = write!(attrs, r#" start="{s}""#);
-            }
-            // A String's start is an element in FMI 3.0.
-            Start::String(s) => {
-                let _ = writeln!(w, "    <{tag}{attrs}>");
-                let _ = writeln!(w, r#"      <Start value="{}"/>"#, esc(s));
-                let _ = writeln!(w, "    </{tag}>");
-                continue;
-            }
-            Start::None => {}
+        attrs.push_str(&xml_parts::range_and_start(v));
+        // A String's start is an element in FMI 3.0.
+        if let Start::String(s) = v.start {
+            let _ = writeln!(w, "    <{tag}{attrs}>");
+            let _ = writeln!(w, r#"      <Start value="{}"/>"#, esc(s));
+            let _ = writeln!(w, "    </{tag}>");
+            continue;
         }
         let _ = writeln!(w, "    <{tag}{attrs}/>");
     }
     for (k, a) in table.arrays().iter().enumerate() {
         // An array of rows takes their unit; an array the model fills, its own.
-        let first = table.array_elements(k).first().map(|&i| &vars[i]);
-        let unit = a.unit.or(first.and_then(|v| v.unit));
-        let display = a.display_unit.or(first.and_then(|v| v.display_unit));
+        let (unit, display) = table.array_units(k);
         let mut attrs = format!(
             r#" name="{}" valueReference="{}" description="{}" causality="output" variability="continuous" initial="calculated""#,
             esc(a.name),

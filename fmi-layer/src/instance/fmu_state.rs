@@ -50,7 +50,7 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(inst: &mut Instance<M>, func: &str,
     // another live instance of this FMU and not freed (masters may hand one instance's state to
     // another).
     let saved = unsafe { &*(s as *const Saved<M::Snapshot>) }.clone();
-    if let Err(e) = check_saved::<M>(&saved) {
+    if let Err(e) = check_saved::<M>(&saved, &inst.rules) {
         return inst.error(&format!("{func}: {e}; nothing was restored"));
     }
     match &saved.model {
@@ -134,11 +134,12 @@ pub unsafe fn serialize<M: CoSimulation>(s: *mut c_void) -> Result<Vec<u8>, Stri
 
 /// Every value of a state against its variable's type and declared range, and the FMI facts
 /// against themselves, before anything is restored.
-fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String> {
+fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>, rules: &super::Rules) -> Result<(), String> {
     let table = M::table();
-    // No state is taken in Configuration Mode (neither version allows it there).
-    if saved.state == super::State::ConfigurationMode {
-        return Err("the state's FMI state is Configuration Mode, where no state is taken".into());
+    // Only a state this version can be in: bytes of the other version's, or crafted ones, could
+    // otherwise leave the instance where no function is allowed.
+    if !rules.states.contains(&saved.state) {
+        return Err(format!("the state's FMI state {:?} is not one of this FMU's {} states", saved.state, rules.prefix));
     }
     if saved.values.0.len() != table.vars().len() {
         return Err(format!("the state holds {} values, the FMU has {} variables", saved.values.0.len(), table.vars().len()));
@@ -171,11 +172,83 @@ fn check_saved<M: CoSimulation>(saved: &Saved<M::Snapshot>) -> Result<(), String
     Ok(())
 }
 
-pub fn deserialize<M: CoSimulation>(bytes: &[u8]) -> Result<Saved<M::Snapshot>, String> {
+pub fn deserialize<M: CoSimulation>(bytes: &[u8], rules: &super::Rules) -> Result<Saved<M::Snapshot>, String> {
     let info = M::info();
     let saved: Saved<M::Snapshot> = crate::state::decode(&info.state_magic, &crate::guid::<M>(), info.model_identifier, bytes)?;
-    check_saved::<M>(&saved)?;
+    check_saved::<M>(&saved, rules)?;
     Ok(saved)
+}
+
+/// The serialised size of state `s` into `*size`.
+///
+/// # Safety
+/// `s` is NULL or a state of this model, not freed; `size` is NULL or points to a size_t.
+pub unsafe fn serialized_size<M: CoSimulation>(inst: &mut Instance<M>, func: &str, s: *mut c_void, size: *mut usize) -> Status {
+    if let Err(st) = require_serialize(inst, func) {
+        return st;
+    }
+    if size.is_null() {
+        return inst.null_argument(func);
+    }
+    // SAFETY: the caller's contract on `s`.
+    match unsafe { serialize::<M>(s) } {
+        Ok(b) => {
+            // SAFETY: `size` is non-NULL (checked above) and points to the importer's size_t.
+            unsafe { *size = b.len() };
+            Status::Ok
+        }
+        Err(e) => inst.report(func, &e),
+    }
+}
+
+/// State `s` serialised into the importer's buffer of `size` bytes.
+///
+/// # Safety
+/// `s` is NULL or a state of this model, not freed; `buf` is NULL or has room for `size` bytes.
+pub unsafe fn serialize_into<M: CoSimulation>(inst: &mut Instance<M>, func: &str, s: *mut c_void, buf: *mut u8, size: usize) -> Status {
+    if let Err(st) = require_serialize(inst, func) {
+        return st;
+    }
+    // SAFETY: the caller's contract on `s`.
+    match unsafe { serialize::<M>(s) } {
+        Ok(b) if b.len() <= size && !buf.is_null() => {
+            // SAFETY: `buf` is non-NULL with room for `size` >= b.len() bytes (the match guard),
+            // and the importer's buffer cannot overlap our freshly allocated one.
+            unsafe { std::ptr::copy_nonoverlapping(b.as_ptr(), buf, b.len()) };
+            Status::Ok
+        }
+        Ok(b) => inst.report(func, &format!("buffer of {size} bytes is too small: {} needed", b.len())),
+        Err(e) => inst.report(func, &e),
+    }
+}
+
+/// A new state of this instance from `size` serialised bytes, into `*out`.
+///
+/// # Safety
+/// `buf` is NULL or holds `size` bytes; `out` is NULL or points to an FMU state slot.
+pub unsafe fn deserialize_into<M: CoSimulation>(
+    inst: &mut Instance<M>,
+    func: &str,
+    buf: *const u8,
+    size: usize,
+    out: *mut *mut c_void,
+) -> Status {
+    if let Err(st) = require_serialize(inst, func) {
+        return st;
+    }
+    // SAFETY: the caller's contract on `buf` (size = 0 may be NULL).
+    let Some(bytes) = (unsafe { super::slice(buf, size) }) else { return inst.null_argument(func) };
+    if out.is_null() {
+        return inst.null_argument(func);
+    }
+    match deserialize::<M>(bytes, &inst.rules) {
+        Ok(saved) => {
+            // SAFETY: `out` is non-NULL (checked above) and points to the importer's FMU state slot.
+            unsafe { *out = inst.own_state(saved) };
+            Status::Ok
+        }
+        Err(e) => inst.report(func, &e),
+    }
 }
 
 /// Refuse the serialisation calls of a model that does not declare canSerializeFMUstate.

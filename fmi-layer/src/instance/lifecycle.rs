@@ -92,21 +92,62 @@ pub unsafe fn free<M: CoSimulation>(c: *mut c_void, func: &str, allowed: &[State
     })
 }
 
+/// Debug logging on or off, for the named categories (all when none is named). FMI 2.0 sets the
+/// whole list: on for the named ones only. FMI 3.0 switches the named ones and leaves the others
+/// (`Rules::errors_always_logged`).
 pub fn set_debug_logging<M: CoSimulation>(inst: &mut Instance<M>, func: &str, on: bool, categories: &[&str]) -> Status {
     let infos = M::info().log_categories;
-    let mut enabled = vec![categories.is_empty(); infos.len()];
+    let mut named = Vec::with_capacity(categories.len());
     for c in categories {
         match infos.iter().position(|i| i.0 == *c) {
-            Some(i) => enabled[i] = true,
+            Some(i) => named.push(i),
             None => {
                 let known: Vec<&str> = infos.iter().map(|i| i.0).collect();
                 return inst.error(&format!("{func}: unknown category {c:?}; known: {known:?}"));
             }
         }
     }
-    inst.logging_on = on;
-    inst.categories = if on { enabled } else { vec![true; infos.len()] };
+    if inst.rules.errors_always_logged {
+        let mut enabled = vec![categories.is_empty(); infos.len()];
+        named.iter().for_each(|&i| enabled[i] = true);
+        inst.logging_on = on;
+        inst.categories = if on { enabled } else { vec![true; infos.len()] };
+    } else {
+        // Per category: logging off means every category off, so make that explicit first.
+        if !inst.logging_on {
+            inst.categories = vec![false; infos.len()];
+            inst.logging_on = true;
+        }
+        if named.is_empty() {
+            inst.categories = vec![on; infos.len()];
+        }
+        named.iter().for_each(|&i| inst.categories[i] = on);
+    }
     Status::Ok
+}
+
+/// `set_debug_logging` with the importer's array of `n` category names.
+///
+/// # Safety
+/// `categories` is NULL or points to `n` pointers, each NULL or a NUL-terminated string.
+pub unsafe fn set_debug_logging_from<M: CoSimulation>(
+    inst: &mut Instance<M>,
+    func: &str,
+    on: bool,
+    n: usize,
+    categories: *const *const std::ffi::c_char,
+) -> Status {
+    // SAFETY: the caller's contract (n = 0 may be NULL).
+    let Some(ptrs) = (unsafe { super::slice(categories, n) }) else { return inst.null_argument(func) };
+    let mut names = Vec::with_capacity(n);
+    for &p in ptrs {
+        // SAFETY: each entry is NULL or a NUL-terminated string (the caller's contract).
+        match unsafe { super::cstr(p) } {
+            Some(s) => names.push(s),
+            None => return inst.report(func, "a category is NULL or not UTF-8"),
+        }
+    }
+    set_debug_logging(inst, func, on, &names)
 }
 
 /// The experiment's start and (optional) stop time.

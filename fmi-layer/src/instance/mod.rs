@@ -23,7 +23,7 @@ pub use lifecycle::*;
 pub use values::*;
 
 use crate::model::CoSimulation;
-use crate::table::{Causality, Value, Values};
+use crate::table::{Causality, Value, Values, VarType};
 
 /// A function's outcome. The numbers are those of fmi2Status and fmi3Status alike (OK 0,
 /// Warning 1, Discard 2, Error 3), so each version converts with `as`.
@@ -60,8 +60,11 @@ pub trait Sink {
 /// What the versions' standards differ on, for the rules that live here.
 #[derive(Clone, Copy, Debug)]
 pub struct Rules {
-    /// The table's arrays (`CoSimulation::arrays`) are variables: FMI 3.0. FMI 2.0 has none, and
-    /// refuses their value references as unknown.
+    /// The version's prefix of function names ("fmi2", "fmi3"), for messages that name another
+    /// function.
+    pub prefix: &'static str,
+    /// The table's arrays (`VariableTable::arrays`) are variables: FMI 3.0. FMI 2.0 has none,
+    /// and refuses their value references as unknown.
     pub arrays: bool,
     /// Parameters that size an array (structural parameters) may be set in Initialization Mode
     /// too. FMI 2.0 knows no structural parameters, so there they are parameters like any other;
@@ -70,6 +73,15 @@ pub struct Rules {
     /// The value reference of the independent variable, time, which FMI 3.0 declares and lets
     /// importers read (never set). FMI 2.0 has none.
     pub time: Option<u32>,
+    /// The states an instance of this version can be in: a serialised state in another is
+    /// refused (it would leave the instance where no function, not even free, is allowed).
+    pub states: &'static [State],
+    /// FMI 2.0: errors and warnings reach the logger whatever debug logging says, and
+    /// fmi2SetDebugLogging sets the whole list. FMI 3.0: with loggingOn = false nothing is logged,
+    /// and fmi3SetDebugLogging switches only the categories it names (all when it names none).
+    pub errors_always_logged: bool,
+    /// The version's name of a row's type in messages (`structural`: it sizes an array).
+    pub type_name: fn(VarType, bool) -> String,
 }
 
 pub struct Instance<M: CoSimulation> {
@@ -134,7 +146,7 @@ impl<M: CoSimulation> Instance<M> {
     pub fn log(&self, status: Status, category: &str, message: &str) {
         let infos = M::info().log_categories;
         let idx = infos.iter().position(|c| c.0 == category);
-        let always = status == Status::Error || status == Status::Warning;
+        let always = self.rules.errors_always_logged && (status == Status::Error || status == Status::Warning);
         let enabled = self.logging_on && idx.is_some_and(|i| self.categories[i]);
         if !(always || enabled) {
             return;
@@ -161,6 +173,12 @@ impl<M: CoSimulation> Instance<M> {
     /// The FMI state.
     pub fn state(&self) -> State {
         self.state
+    }
+
+    /// The name of row `i`'s type in this version's messages.
+    pub(crate) fn type_name(&self, i: usize) -> String {
+        let table = M::table();
+        (self.rules.type_name)(table.vars()[i].ty, table.is_structural(i))
     }
 
     /// Build or refresh the model from the current parameters when they changed.
@@ -213,11 +231,6 @@ pub unsafe fn with<M: CoSimulation, T>(
 /// Catch panics of functions without an instance.
 pub fn guarded<T>(fallback: T, f: impl FnOnce() -> T) -> T {
     crate::panic::catch(f).unwrap_or(fallback)
-}
-
-/// "fmi2" or "fmi3" from a function's name, for messages that name another function.
-pub fn version_prefix(func: &str) -> &str {
-    func.get(..4).filter(|p| p.starts_with("fmi")).unwrap_or("fmi")
 }
 
 /// A C string as UTF-8; None for NULL or invalid UTF-8.

@@ -53,7 +53,10 @@ fn lookup<M: CoSimulation>(inst: &Instance<M>, func: &str, vr: u32, want: &[VarT
         return if want.contains(&VarType::Real) {
             Ok(Target::Time)
         } else {
-            Err(inst.error(&format!("{func}: value reference {vr} is time, the independent variable, of type Real")))
+            Err(inst.error(&format!(
+                "{func}: value reference {vr} is time, the independent variable, of type {}",
+                (inst.rules.type_name)(VarType::Real, false)
+            )))
         };
     }
     if let Some(i) = table.index_of_vr(vr) {
@@ -61,13 +64,15 @@ fn lookup<M: CoSimulation>(inst: &Instance<M>, func: &str, vr: u32, want: &[VarT
             return Ok(Target::Scalar(i));
         }
         let v = &table.vars()[i];
-        return Err(inst.error(&format!("{func}: value reference {vr} is {} of type {:?}", v.name, v.ty)));
+        return Err(inst.error(&format!("{func}: value reference {vr} is {} of type {}", v.name, inst.type_name(i))));
     }
     match table.index_of_array_vr(vr) {
         Some(k) if inst.rules.arrays && want.contains(&VarType::Real) => Ok(Target::Array(k)),
-        Some(k) if inst.rules.arrays => {
-            Err(inst.error(&format!("{func}: value reference {vr} is {}, an array of type Real", table.arrays()[k].name)))
-        }
+        Some(k) if inst.rules.arrays => Err(inst.error(&format!(
+            "{func}: value reference {vr} is {}, an array of type {}",
+            table.arrays()[k].name,
+            (inst.rules.type_name)(VarType::Real, false)
+        ))),
         _ => Err(inst.error(&format!("{func}: unknown value reference {vr}"))),
     }
 }
@@ -204,10 +209,12 @@ pub fn get_string<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u3
     }
 }
 
-/// May this variable be set now? (FMI 2.0 §3.2.3, FMI 3.0 §3.2.x: fixed parameters only before
+/// May this variable be set now? (FMI 2.0 §3.2.3, FMI 3.0 §2.4.7.4: fixed parameters only before
 /// the end of initialisation; inputs in every settable state; outputs and calculated parameters
-/// never; structural parameters in Instantiated and Configuration Mode, and under FMI 2.0, where
-/// they are plain parameters, in Initialization Mode too. In Configuration Mode only they.)
+/// never. Structural parameters in Configuration Mode, and in Instantiated too: FMI 3.0 allows
+/// them in Configuration Mode only, but fmpy's simulate_fmu, like most masters, sets start values
+/// in Instantiated and never enters it (docs/model-choices.md). Under FMI 2.0, where they are
+/// plain parameters, in Initialization Mode too. In Configuration Mode only they.)
 fn check_settable<M: CoSimulation>(inst: &Instance<M>, func: &str, i: usize) -> Result<(), Status> {
     let v = &M::table().vars()[i];
     let structural = M::table().is_structural(i);
@@ -215,15 +222,21 @@ fn check_settable<M: CoSimulation>(inst: &Instance<M>, func: &str, i: usize) -> 
         return Err(inst.error(&format!("{func}: {} is not a structural parameter: it cannot be set in Configuration Mode", v.name)));
     }
     let ok = match (v.causality, v.variability, inst.state) {
-        (Causality::Parameter, _, State::InitializationMode) if structural && !inst.rules.structural_in_initialization => {
-            return Err(inst
-                .error(&format!("{func}: {} is a structural parameter: it can be set only in Instantiated or Configuration Mode", v.name)))
+        (Causality::Parameter, _, _)
+            if structural
+                && !inst.rules.structural_in_initialization
+                && !matches!(inst.state, State::Instantiated | State::ConfigurationMode) =>
+        {
+            return Err(inst.error(&format!(
+                "{func}: {} is a structural parameter: it can be set only in Configuration Mode (or Instantiated)",
+                v.name
+            )))
         }
         (Causality::Input, _, _) => true,
         (Causality::Parameter, Variability::Tunable, _) => true,
         (Causality::Parameter, _, State::Instantiated | State::InitializationMode | State::ConfigurationMode) => true,
         (Causality::Parameter, _, _) => {
-            let fmi = super::version_prefix(func);
+            let fmi = inst.rules.prefix;
             return Err(inst.error(&format!(
                 "{func}: {} is a fixed parameter: it can be set only before {fmi}ExitInitializationMode (use {fmi}Reset to change it)",
                 v.name

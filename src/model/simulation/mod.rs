@@ -254,6 +254,18 @@ impl Simulation {
         };
         *sim.pos = sim.mesh.at(0, 0.0);
         sim.static_equilibrium();
+        // Bodies far beyond a gear pair's scale (a pinion of 1e4 kg m2, 1e8 times set A's, is in
+        // range) can leave the static mesh solve without a finite equilibrium: refuse the
+        // combination here rather than start from NaN (the fuzzer found it).
+        if sim.check_state(sim.state()).is_err() {
+            let (jp, jg) = (sim.params.pinion.polar_inertia, sim.params.gear.polar_inertia);
+            return Err(ParameterError {
+                name: "pinion.polar_inertia and gear.polar_inertia".into(),
+                value: format!("{jp:e} and {jg:e} kg.m2"),
+                allowed: "a gear pair whose static start under brake.torque is finite".into(),
+                reason: "the static mesh solve found no finite equilibrium: the bodies are far beyond the gear pair's scale".into(),
+            });
+        }
         Ok(sim)
     }
 
