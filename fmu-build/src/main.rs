@@ -30,6 +30,11 @@ use quick_xml::Reader;
 mod platforms;
 use platforms::Platform;
 
+/// An element's attribute, as text.
+fn attribute(e: &quick_xml::events::BytesStart, name: &str) -> Option<String> {
+    e.attributes().flatten().find(|a| a.key.as_ref() == name.as_bytes()).map(|a| String::from_utf8_lossy(&a.value).into_owned())
+}
+
 /// Parses the XML and checks what an importer relies on, for either version. Returns the number
 /// of variables.
 fn check_model_description(xml: &str) -> Result<usize, String> {
@@ -52,12 +57,7 @@ fn check_model_description_fmi3(xml: &str) -> Result<usize, String> {
         match reader.read_event().map_err(|e| format!("XML not well-formed at {}: {e}", reader.buffer_position()))? {
             Event::Eof => break,
             Event::Start(e) | Event::Empty(e) => {
-                let attr = |name: &str| -> Option<String> {
-                    e.attributes()
-                        .flatten()
-                        .find(|a| a.key.as_ref() == name.as_bytes())
-                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
-                };
+                let attr = |name: &str| attribute(&e, name);
                 match e.name().as_ref() {
                     b"ModelVariables" => in_variables = true,
                     b"Float64" | b"Int32" | b"UInt64" | b"Boolean" | b"String" | b"Enumeration" if in_variables => {
@@ -112,12 +112,7 @@ fn check_model_description_fmi2(xml: &str) -> Result<usize, String> {
         match reader.read_event().map_err(|e| format!("XML not well-formed at {}: {e}", reader.buffer_position()))? {
             Event::Eof => break,
             Event::Start(e) | Event::Empty(e) => {
-                let attr = |name: &str| -> Option<String> {
-                    e.attributes()
-                        .flatten()
-                        .find(|a| a.key.as_ref() == name.as_bytes())
-                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
-                };
+                let attr = |name: &str| attribute(&e, name);
                 match e.name().as_ref() {
                     b"ScalarVariable" => {
                         index += 1;
