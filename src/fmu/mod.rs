@@ -344,9 +344,11 @@ pub fn variables_markdown() -> String {
 
 /// The FMU's documentation page (documentation/index.html).
 pub fn documentation() -> String {
-    let intro = "<p>FMI 2.0 Co-Simulation. Defaults are set A of the paper (17/49 teeth, module 2.5 mm, DIN 10); \
+    let intro = "<p>Co-Simulation, FMI 2.0 (GearDyn.fmu) or FMI 3.0 (GearDyn3.fmu, the same binary, which adds \
+                 <code>sa.waveform</code> and the 3-vectors). Defaults are set A of the paper (17/49 teeth, module 2.5 mm, DIN 10); \
                  set B (17/38, module 3 mm, DIN 7) ships as <code>GearDyn_setB.json</code> beside the FMU. \
                  All values in SI units; display units in brackets. Parameters are fixed: set them before \
-                 fmi2ExitInitializationMode. Inputs are held constant over a communication step.</p>";
+                 the end of initialisation (fmi2ExitInitializationMode, fmi3ExitInitializationMode). Inputs are held \
+                 constant over a communication step.</p>";
     fmi_layer::documentation::<GearDynFmu>(intro)
 }
