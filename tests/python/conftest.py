@@ -34,6 +34,24 @@ def unzipdir(fmu_path):
     return extract(fmu_path)
 
 
+@pytest.fixture(scope="session")
+def fmu3():
+    """GearDyn3.fmu, the FMI 3.0 FMU of the same binary."""
+    path = FMU.with_name("GearDyn3.fmu")
+    assert path.exists(), f"{path} is missing: build it with `cargo run --release -p fmu-build`"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def md3(fmu3):
+    return read_model_description(fmu3)
+
+
+@pytest.fixture(scope="session")
+def unzip3(fmu3):
+    return extract(fmu3)
+
+
 class Log:
     """Collects what the FMU logs: (status, category, message)."""
 

@@ -22,26 +22,8 @@ FMUS = ROOT / "target" / "fmu"
 MODELS = ["GearDyn", "Motor", "Brake"]
 SCHEMA = pathlib.Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3ModelDescription.xsd"
 
-
-@pytest.fixture(scope="module")
-def fmu3():
-    path = FMUS / "GearDyn3.fmu"
-    assert path.exists(), f"{path} is missing: build it with `cargo run --release -p fmu-build`"
-    return str(path)
-
-
-@pytest.fixture(scope="module")
-def md3(fmu3):
-    return read_model_description(fmu3)
-
-
-@pytest.fixture(scope="module")
-def unzip3(fmu3):
-    return extract(fmu3)
-
-
-def vr(md, name):
-    return next(v.valueReference for v in md.modelVariables if v.name == name)
+# The fixtures fmu3, md3 and unzip3 (GearDyn3.fmu) and vr are conftest.py's, beside the 2.0 ones.
+from conftest import vr  # noqa: E402
 
 
 @pytest.mark.parametrize("model", MODELS)
