@@ -46,7 +46,7 @@ macro_rules! __export_fmi3 {
                 log: fmi3LogMessageCallback,
                 _intermediate: fmi3IntermediateUpdateCallback,
             ) -> fmi3Instance {
-                // SAFETY: the importer passes what fmi3InstantiateCoSimulation defines: NULL or NUL-terminated strings; instantiate checks each for NULL.
+                // SAFETY: the importer passes what fmi3InstantiateCoSimulation defines: NULL or NUL-terminated strings; instantiate checks each for NULL. The flags are C `bool` by value, which holds only 0 or 1 (C converts any value assigned to it), so they are valid Rust bools.
                 unsafe { imp::instantiate::<M>(name, token, resources, logging_on, event_mode_used, early_return_allowed, env, log) }
             }
 
