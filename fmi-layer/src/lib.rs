@@ -33,10 +33,10 @@ pub use table::{
 
 /// The documentation page of a model (documentation/index.html), with an introduction in HTML.
 pub fn documentation<M: CoSimulation>(intro_html: &str) -> String {
-    doc::documentation_html(M::info(), M::table().vars(), intro_html)
+    doc::documentation_html(M::info(), M::table(), intro_html)
 }
 
 /// The variable list of a model as Markdown, for a repository's docs.
 pub fn variables_markdown<M: CoSimulation>(generated_by: &str) -> String {
-    doc::documentation_markdown(M::info(), M::table().vars(), generated_by)
+    doc::documentation_markdown(M::info(), M::table(), generated_by)
 }

@@ -134,6 +134,8 @@ fn fmi2_knows_no_arrays_and_n_is_a_plain_integer_there() {
     let _s = common::serial();
     let xml = fmi_layer::fmi2::model_description::<Arrays>();
     assert!(!xml.contains(r#"name="v""#) && !xml.contains("structuralParameter") && xml.contains(r#"name="n""#));
+    let md = fmi_layer::variables_markdown::<Arrays>("test");
+    assert!(md.contains("| `w` | 11 |  | n (structural parameter) |") && md.contains("| `v` | 10 |  | u, y |"), "{md}");
     let xml3 = fmi_layer::fmi3::model_description::<Arrays>();
     assert!(xml3.contains(r#"<Float64 name="w" valueReference="11""#) && xml3.contains(r#"<Dimension valueReference="2"/>"#));
     let c = common::instantiate::<Arrays>();

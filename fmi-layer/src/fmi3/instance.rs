@@ -12,7 +12,8 @@ use super::state_machine::Function;
 use crate::instance::{self as core, Ints, Rules, Sink, Status};
 use crate::model::CoSimulation;
 
-pub use crate::instance::{cstr, guarded, require_serialize, serialize, slice, slice_mut, Instance, Saved, State};
+use crate::instance::{cstr, guarded};
+pub use crate::instance::{slice, slice_mut, Instance, Saved, State};
 
 pub const OK: fmi3Status = fmi3Status_fmi3OK;
 pub const ERROR: fmi3Status = fmi3Status_fmi3Error;

@@ -170,11 +170,6 @@ impl<M: CoSimulation> Instance<M> {
         self.log(Status::Ok, "logAll", message);
     }
 
-    /// The FMI state.
-    pub fn state(&self) -> State {
-        self.state
-    }
-
     /// The name of row `i`'s type in this version's messages.
     pub(crate) fn type_name(&self, i: usize) -> String {
         let table = M::table();

@@ -103,11 +103,9 @@ fn targets<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], wan
     Ok(idx)
 }
 
-/// Copy the values of `vrs` into `out`, each converted by `read`. `out` holds one value per
-/// scalar and every element of each array, in order.
-// The row types and the two converters (a scalar's, an array element's) are each getter's own.
-#[allow(clippy::too_many_arguments)]
-fn get_into<M: CoSimulation, T: Copy + Default>(
+/// Copy the values of scalar rows `vrs` of a non-Real type into `out`, each converted by `read`
+/// (only Real has arrays and time: `lookup` gives other types scalars alone).
+fn get_into<M: CoSimulation, T>(
     inst: &mut Instance<M>,
     func: &str,
     vrs: &[u32],
@@ -115,98 +113,83 @@ fn get_into<M: CoSimulation, T: Copy + Default>(
     ints: Ints,
     out: &mut [T],
     read: impl Fn(&Values, usize) -> T,
-    element: impl Fn(f64) -> T,
 ) -> Status {
-    let idx = match targets(inst, func, vrs, want, ints) {
-        Ok(idx) => idx,
-        Err(s) => return s,
-    };
-    let total: usize = idx
-        .iter()
-        .map(|t| match t {
-            Target::Scalar(_) | Target::Time => 1,
-            Target::Array(k) => array_len::<M>(&inst.values, *k),
-        })
-        .sum();
-    if total != out.len() {
-        return inst.error(&format!("{func}: {} values asked for, but the value references hold {total}", out.len()));
-    }
-    let mut at = 0;
-    let mut buffer = Vec::new();
-    for t in idx {
-        match t {
-            Target::Scalar(i) => {
-                out[at] = read(&inst.values, i);
-                at += 1;
-            }
-            Target::Time => {
-                out[at] = element(inst.time);
-                at += 1;
-            }
-            Target::Array(k) => {
-                let n = array_len::<M>(&inst.values, k);
-                buffer.clear();
-                buffer.resize(n, 0.0);
-                match M::table().arrays()[k].length {
-                    ArrayLength::Of(_) => {
-                        for (b, &i) in buffer.iter_mut().zip(M::table().array_elements(k)) {
-                            *b = inst.values.real(i);
-                        }
-                    }
-                    // Before the model exists (a restored state taken before initialisation),
-                    // the array is zeros, like the scalar outputs' start.
-                    ArrayLength::SizedBy(_) => {
-                        if let Some(m) = &inst.model {
-                            m.read_array(k, &mut buffer);
-                        }
-                    }
-                }
-                for (o, &b) in out[at..at + n].iter_mut().zip(&buffer) {
-                    *o = element(b);
-                }
-                at += n;
-            }
-        }
-    }
-    Status::Ok
-}
-
-pub fn get_real<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], out: &mut [f64]) -> Status {
-    get_into(inst, func, vrs, &[VarType::Real], Ints::All, out, Values::real, |x| x)
-}
-
-pub fn get_integer<M: CoSimulation>(inst: &mut Instance<M>, func: &str, ints: Ints, vrs: &[u32], out: &mut [i32]) -> Status {
-    get_into(inst, func, vrs, &[VarType::Integer, VarType::Enumeration("")], ints, out, Values::integer, |x| x as i32)
-}
-
-pub fn get_boolean<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], out: &mut [bool]) -> Status {
-    get_into(inst, func, vrs, &[VarType::Boolean], Ints::All, out, Values::boolean, |x| x != 0.0)
-}
-
-/// The strings of `vrs`, valid until the instance's next call.
-pub fn get_string<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], out: &mut [*const c_char]) -> Status {
     if out.len() != vrs.len() {
         return inst.error(&format!("{func}: {} values asked for, but the value references hold {}", out.len(), vrs.len()));
     }
-    match targets(inst, func, vrs, &[VarType::String], Ints::All) {
+    match targets(inst, func, vrs, want, ints) {
         Ok(idx) => {
-            inst.strings = idx
-                .iter()
-                .map(|t| match t {
-                    Target::Scalar(i) => match &inst.values.0[*i] {
-                        Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
-                        _ => CString::default(),
-                    },
-                    Target::Array(_) | Target::Time => CString::default(),
-                })
-                .collect();
-            for (o, s) in out.iter_mut().zip(&inst.strings) {
-                *o = s.as_ptr();
+            for (o, t) in out.iter_mut().zip(idx) {
+                if let Target::Scalar(i) = t {
+                    *o = read(&inst.values, i);
+                }
             }
             Status::Ok
         }
         Err(s) => s,
     }
+}
+
+/// Real values: `out` holds one value per scalar (and time) and every element of each array, in
+/// the order of `vrs`.
+pub fn get_real<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], out: &mut [f64]) -> Status {
+    let idx = match targets(inst, func, vrs, &[VarType::Real], Ints::All) {
+        Ok(idx) => idx,
+        Err(s) => return s,
+    };
+    let len = |t: &Target| match t {
+        Target::Scalar(_) | Target::Time => 1,
+        Target::Array(k) => array_len::<M>(&inst.values, *k),
+    };
+    let total: usize = idx.iter().map(len).sum();
+    if total != out.len() {
+        return inst.error(&format!("{func}: {} values asked for, but the value references hold {total}", out.len()));
+    }
+    let mut at = 0;
+    for t in idx {
+        let n = len(&t);
+        let o = &mut out[at..at + n];
+        match t {
+            Target::Scalar(i) => o[0] = inst.values.real(i),
+            Target::Time => o[0] = inst.time,
+            Target::Array(k) => match M::table().arrays()[k].length {
+                ArrayLength::Of(_) => {
+                    for (o, &i) in o.iter_mut().zip(M::table().array_elements(k)) {
+                        *o = inst.values.real(i);
+                    }
+                }
+                // Before the model exists (Instantiated, Configuration Mode, or a restored state
+                // taken then) the array is zeros, like the scalar outputs' start.
+                ArrayLength::SizedBy(_) => match &inst.model {
+                    Some(m) => m.read_array(k, o),
+                    None => o.fill(0.0),
+                },
+            },
+        }
+        at += n;
+    }
+    Status::Ok
+}
+
+pub fn get_integer<M: CoSimulation>(inst: &mut Instance<M>, func: &str, ints: Ints, vrs: &[u32], out: &mut [i32]) -> Status {
+    get_into(inst, func, vrs, &[VarType::Integer, VarType::Enumeration("")], ints, out, Values::integer)
+}
+
+pub fn get_boolean<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], out: &mut [bool]) -> Status {
+    get_into(inst, func, vrs, &[VarType::Boolean], Ints::All, out, Values::boolean)
+}
+
+/// The strings of `vrs`, valid until the instance's next call.
+pub fn get_string<M: CoSimulation>(inst: &mut Instance<M>, func: &str, vrs: &[u32], out: &mut [*const c_char]) -> Status {
+    let mut strings = vec![CString::default(); out.len()];
+    let s = get_into(inst, func, vrs, &[VarType::String], Ints::All, &mut strings, |v, i| CString::new(v.string(i)).unwrap_or_default());
+    if s == Status::Ok {
+        inst.strings = strings;
+        for (o, s) in out.iter_mut().zip(&inst.strings) {
+            *o = s.as_ptr();
+        }
+    }
+    s
 }
 
 /// May this variable be set now? (FMI 2.0 §3.2.3, FMI 3.0 §2.4.7.4: fixed parameters only before
