@@ -97,12 +97,23 @@ impl<const N: usize> UniformTableN<N> {
         if t <= 0.0 {
             return self.values[0];
         }
-        let i = t as usize;
-        if i >= last {
+        // The cell is trunc(t): at or past the last node (t >= last, as last is a whole number)
+        // the end value. A NaN t passes both tests and takes cell 0, as `t as usize` would.
+        let lastf = last as f64;
+        if t >= lastf {
             return self.values[last];
         }
+        let i = if t < lastf {
+            // SAFETY: 0 < t < last here, so t is finite and trunc(t) fits an i64 (last < 2^53, a
+            // Vec's length); the one conversion instruction then gives what `t as usize` would,
+            // without its saturation checks (the table lookups are the step loop's hottest code).
+            unsafe { t.to_int_unchecked::<i64>() as usize }
+        } else {
+            0
+        };
         let f = t - i as f64;
-        let (a, b) = (&self.values[i], &self.values[i + 1]);
+        // One bounds check for both nodes.
+        let [a, b] = &self.values[i..i + 2] else { unreachable!("a two-node slice") };
         std::array::from_fn(|k| a[k] + (b[k] - a[k]) * f)
     }
 }
