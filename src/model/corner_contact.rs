@@ -12,7 +12,8 @@
 use crate::maths;
 use std::f64::consts::PI;
 
-use super::geometry::{involute, GearRadii, Geometry};
+use super::geometry::{GearRadii, Geometry};
+use super::involute::{involute_of_tangent, roll_tangent, InvolutePoint};
 use super::table::UniformTableN;
 use super::tooth_fault::ToothFault;
 
@@ -116,17 +117,17 @@ impl<'a> CornerGeometry<'a> {
     /// the pair at pinion roll s: the gear is turned to its conjugate position for s.
     pub fn gear_tip_corner(&self, s: f64) -> (f64, f64) {
         let g = &self.geo.gear;
-        let t = (maths::powi(g.tip / g.base, 2) - 1.0).sqrt();
+        let t = roll_tangent(g.tip, g.base);
         let gamma = (PI - self.geo.pressure_angle) + (self.geo.line_of_action() - s) / g.base;
-        let phi = gamma - (t - maths::atan(t));
+        let phi = gamma - involute_of_tangent(t);
         (self.geo.centre_distance + g.tip * maths::cos(phi), g.tip * maths::sin(phi))
     }
 
     /// Pinion tip corner, world frame, for the pair at pinion roll s.
     pub fn pinion_tip_corner(&self, s: f64) -> (f64, f64) {
         let p = &self.geo.pinion;
-        let t = (maths::powi(p.tip / p.base, 2) - 1.0).sqrt();
-        let phi = -self.geo.pressure_angle + s / p.base - (t - maths::atan(t));
+        let t = roll_tangent(p.tip, p.base);
+        let phi = -self.geo.pressure_angle + s / p.base - involute_of_tangent(t);
         (p.tip * maths::cos(phi), p.tip * maths::sin(phi))
     }
 
@@ -136,16 +137,11 @@ impl<'a> CornerGeometry<'a> {
         let geo = self.geo;
         let rbp = geo.pinion.base;
         let (x, y) = self.gear_tip_corner(s);
-        let r = maths::hypot(x, y);
-        if r <= rbp {
-            return None;
-        }
-        let t = (maths::powi(r / rbp, 2) - 1.0).sqrt();
-        let beta0 = maths::atan2(y, x) + involute(maths::acos(rbp / r));
+        let q = InvolutePoint::through_if(x, y, rbp, |r| r > rbp)?;
         let beta0_flank = -geo.pressure_angle + s / rbp;
-        let gap = rbp * (beta0 - beta0_flank);
-        let psi = t - beta0;
-        let flank_roll = rbp * t;
+        let gap = q.gap_to(beta0_flank, rbp);
+        let psi = q.tangent - q.origin;
+        let flank_roll = rbp * q.tangent;
         if flank_roll < self.form_pinion {
             return None;
         }
@@ -157,18 +153,12 @@ impl<'a> CornerGeometry<'a> {
         let geo = self.geo;
         let rbg = geo.gear.base;
         let (x, y) = self.pinion_tip_corner(s);
-        let (dx, dy) = (x - geo.centre_distance, y);
-        let r = maths::hypot(dx, dy);
-        if r <= rbg {
-            return None;
-        }
-        let t = (maths::powi(r / rbg, 2) - 1.0).sqrt();
-        let gamma_q = maths::atan2(dy, dx) + involute(maths::acos(rbg / r));
+        let q = InvolutePoint::through_if(x - geo.centre_distance, y, rbg, |r| r > rbg)?;
         let gamma_flank = (PI - geo.pressure_angle) + (geo.line_of_action() - s) / rbg;
         // The gear flank leads the corner; the gear must fall back (gamma grow) to close the gap.
-        let gap = rbg * (gamma_q - gamma_flank);
-        let psi = PI - (gamma_q - t);
-        let flank_roll = rbg * t;
+        let gap = q.gap_to(gamma_flank, rbg);
+        let psi = PI - (q.origin - q.tangent);
+        let flank_roll = rbg * q.tangent;
         if flank_roll < self.form_gear {
             return None;
         }

@@ -1,5 +1,6 @@
 //! Gear geometry (docs/model.md §1): radii, path of contact, base pitch and contact ratio.
 
+use super::involute::involute;
 use super::parameters::{ParameterError, Parameters};
 use crate::maths;
 use std::f64::consts::PI;
@@ -35,10 +36,6 @@ impl GearRadii {
     pub fn half_base_angle(&self, pressure_angle: f64) -> f64 {
         PI / (2.0 * self.teeth as f64) + involute(pressure_angle)
     }
-}
-
-pub fn involute(a: f64) -> f64 {
-    maths::tan(a) - a
 }
 
 /// Geometry of the pair. Roll distances are the pinion's unless named otherwise.

@@ -2,7 +2,8 @@
 //! axial compression of each tooth as a non-uniform cantilever, the Sainsot–Velex–Duverger fillet
 //! foundation, and Hertz contact. Tabulated once over the path of contact.
 
-use super::geometry::{involute, GearRadii, Geometry};
+use super::geometry::{GearRadii, Geometry};
+use super::involute::{polar_angle, roll_tangent};
 use super::parameters::Parameters;
 use super::table::{gauss_legendre, integrate, UniformTable};
 use crate::maths;
@@ -64,7 +65,7 @@ impl Tooth {
     fn root_half_angle(&self) -> f64 {
         let r = &self.radii;
         if r.root >= r.base {
-            self.alpha2 - involute(maths::acos(r.base / r.root))
+            self.alpha2 - polar_angle(r.root, r.base)
         } else {
             maths::asin(r.base * maths::sin(self.alpha2) / r.root)
         }
@@ -77,7 +78,7 @@ impl Tooth {
         let a2 = self.alpha2;
         let a1 = s / r.base - a2;
         let (c1, s1) = (maths::cos(a1), maths::sin(a1));
-        let upper = if r.root >= r.base { a2 - (maths::powi(r.root / r.base, 2) - 1.0).sqrt() } else { a2 };
+        let upper = if r.root >= r.base { a2 - roll_tangent(r.root, r.base) } else { a2 };
         let g = |a: f64| maths::sin(a) + (a2 - a) * maths::cos(a);
         let panels = 8;
         let bending = integrate(&self.rule, panels, -a1, upper, |a| {

@@ -1,5 +1,6 @@
 //! The physics of docs/model.md §1–7. Knows nothing of FMI.
 pub mod geometry;
+pub mod involute;
 pub mod mesh_stiffness;
 pub mod parameters;
 pub mod table;

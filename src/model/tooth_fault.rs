@@ -9,7 +9,8 @@
 //! `beta0 = -alpha + s / r_bp`, so the pinion must still advance `r_bp (beta0(Q) - beta0_flank)`
 //! to touch a point Q of the gear held at its conjugate position.
 
-use super::geometry::{involute, Geometry};
+use super::geometry::Geometry;
+use super::involute::{self, roll_tangent, InvolutePoint};
 use super::parameters::{ParameterError, Parameters};
 use super::table::UniformTable;
 use crate::maths;
@@ -65,9 +66,8 @@ struct NotchedFlank {
 }
 
 fn flank_point(r_b: f64, t: f64) -> P2 {
-    let r = r_b * (1.0 + t * t).sqrt();
-    let g = -(t - maths::atan(t));
-    P2 { x: r * maths::cos(g), y: r * maths::sin(g) }
+    let (x, y) = involute::flank_point(r_b, t);
+    P2 { x, y }
 }
 
 impl ToothFault {
@@ -88,8 +88,8 @@ impl ToothFault {
         }
         let g = &geo.gear;
         let rb = g.base;
-        let t_lo = (maths::powi(g.root.max(rb) / rb, 2) - 1.0).sqrt();
-        let t_tip = (maths::powi(g.tip / rb, 2) - 1.0).sqrt();
+        let t_lo = roll_tangent(g.root.max(rb), rb);
+        let t_tip = roll_tangent(g.tip, rb);
         // Centre: the pitch point moved along the flank by an arc length (r_b t^2 / 2 is the arc).
         let t_pitch = maths::tan(geo.pressure_angle);
         let tc2 = t_pitch * t_pitch + 2.0 * p.fault_center_offset / rb;
@@ -136,13 +136,8 @@ impl ToothFault {
                 let (c, sn) = (maths::cos(gamma0), maths::sin(gamma0));
                 let x = a + c * q.x - sn * q.y;
                 let y = sn * q.x + c * q.y;
-                let r = maths::hypot(x, y);
-                if r < r_min || r > r_max {
-                    return None;
-                }
-                let beta0 = maths::atan2(y, x) + involute(maths::acos(rbp / r));
-                let t = (maths::powi(r / rbp, 2) - 1.0).sqrt();
-                Some((rbp * (beta0 - beta0_flank), t - beta0))
+                let q = InvolutePoint::through_if(x, y, rbp, |r| !(r < r_min || r > r_max))?;
+                Some((q.gap_to(beta0_flank, rbp), q.tangent - q.origin))
             };
             match flank.closest(&advance) {
                 Some((dist, psi)) => {
@@ -235,7 +230,7 @@ impl NotchedFlank {
             return false;
         }
         let gamma = maths::atan2(q.y, q.x);
-        let flank_gamma = if r > rb { -involute(maths::acos(rb / r)) } else { 0.0 };
+        let flank_gamma = if r > rb { -involute::polar_angle(r, rb) } else { 0.0 };
         gamma < flank_gamma
     }
 
