@@ -5,7 +5,7 @@
 //! matrices and the reports all take it from here.
 
 use crate::maths;
-use crate::model::system::{Vec13, GEAR_ROT, GEAR_X, GEAR_Y, PINION_ROT, PINION_X, PINION_Y};
+use crate::model::dofs::{Vec13, GEAR_ROT, GEAR_X, GEAR_Y, PINION_ROT, PINION_X, PINION_Y};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Normal {

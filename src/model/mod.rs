@@ -12,6 +12,7 @@ pub use parameters::{ContactModel, GearParameters, ParameterError, Parameters, P
 pub mod as_manufactured;
 pub mod contact_normal;
 pub mod corner_contact;
+pub mod dofs;
 pub mod gear_flanks;
 pub mod inspection;
 pub mod measured_gear;

@@ -2,30 +2,17 @@
 //! brake's rotation; rotations are deviations from the rigid-body rotation the motor drives.
 //! Mass, stiffness (with the mean mesh stiffness), eigenmodes and modal damping.
 
-use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen};
+use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::contact_normal::Normal;
 use super::geometry::Geometry;
 use super::parameters::Parameters;
 
-pub const NDOF: usize = 13;
-pub type Mat = SMatrix<f64, NDOF, NDOF>;
-pub type Vec13 = SVector<f64, NDOF>;
-
-// DOF order. Gear rotation is positive in its driven sense (clockwise in the docs/model.md §0 frame).
-pub const PINION_X: usize = 0;
-pub const PINION_Y: usize = 1;
-pub const PINION_Z: usize = 2;
-pub const PINION_TILT_X: usize = 3;
-pub const PINION_TILT_Y: usize = 4;
-pub const PINION_ROT: usize = 5;
-pub const GEAR_X: usize = 6;
-pub const GEAR_Y: usize = 7;
-pub const GEAR_Z: usize = 8;
-pub const GEAR_TILT_X: usize = 9;
-pub const GEAR_TILT_Y: usize = 10;
-pub const GEAR_ROT: usize = 11;
-pub const BRAKE_ROT: usize = 12;
+// The DOFs and their order live in `dofs.rs`; re-exported here, where the system's users find them.
+pub use super::dofs::{
+    Mat, Vec13, BRAKE_ROT, GEAR_ROT, GEAR_TILT_X, GEAR_TILT_Y, GEAR_X, GEAR_Y, GEAR_Z, NDOF, PINION_ROT, PINION_TILT_X, PINION_TILT_Y,
+    PINION_X, PINION_Y, PINION_Z,
+};
 
 /// Matrices and mass-normalised modes of the system linearised with the mean mesh stiffness.
 pub struct System {

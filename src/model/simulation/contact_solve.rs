@@ -5,8 +5,8 @@
 //! force are written in `mesh_force.rs`.
 
 use crate::model::contact_normal::Normal;
+use crate::model::dofs::NDOF;
 use crate::model::mesh_force::{self, ContactLaw, Coupling, Pair, Solution, MAX_DIRS, MAX_PAIRS, NOMINAL};
-use crate::model::system::NDOF;
 
 use super::mesh::MeshPosition;
 use super::modal_integrator::{EndWeights, ModalIntegrator, Participations};

@@ -11,13 +11,14 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::corner_contact::CornerContact;
+use super::dofs::{BRAKE_ROT, GEAR_ROT, GEAR_TILT_X, GEAR_TILT_Y, NDOF, PINION_ROT, PINION_TILT_X, PINION_TILT_Y};
 use super::geometry::Geometry;
 use super::inspection::GearInspection;
 use super::mesh_force::{ContactLaw, Solution};
 use super::mesh_stiffness::MeshStiffness;
 use super::parameters::{check_ranges, ParameterError, Parameters};
 use super::profile_deviation::ProfileDeviations;
-use super::system::{System, BRAKE_ROT, GEAR_ROT, GEAR_TILT_X, GEAR_TILT_Y, NDOF, PINION_ROT, PINION_TILT_X, PINION_TILT_Y};
+use super::system::System;
 use super::tooth_fault::ToothFault;
 
 mod build_cache;

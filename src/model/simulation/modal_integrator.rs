@@ -8,9 +8,10 @@
 
 use crate::maths;
 use crate::model::contact_normal::Normal;
+use crate::model::dofs::{BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, NDOF, PINION_ROT, PINION_X, PINION_Y};
 use crate::model::mesh_force::{MAX_DIRS, NOMINAL};
 use crate::model::modal_step::{OscillatorPowers, SeriesWeights, StepCoefficients};
-use crate::model::system::{System, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, NDOF, PINION_ROT, PINION_X, PINION_Y};
+use crate::model::system::System;
 
 /// Coefficients of a step of length h for every active mode, one array per coefficient (so that
 /// the per-mode loops run over contiguous numbers): with `StepCoefficients` c of mode a,

@@ -2,8 +2,8 @@
 //! the sensor signal and every output of the FMU.
 
 use crate::maths;
+use crate::model::dofs::{Vec13, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, GEAR_Z, NDOF, PINION_ROT, PINION_X, PINION_Y, PINION_Z};
 use crate::model::mesh_force::{Piece, MAX_DIRS};
-use crate::model::system::{Vec13, BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, GEAR_Z, NDOF, PINION_ROT, PINION_X, PINION_Y, PINION_Z};
 use crate::model::tooth_fault::NO_CONTACT;
 
 use super::{Outputs, Simulation};

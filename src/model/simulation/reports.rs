@@ -2,7 +2,7 @@
 //! force, and the generalised mesh force for an independent integrator.
 
 use crate::model::mesh_force::{PairKind, Piece, MAX_DIRS};
-use crate::model::system::Vec13;
+use crate::model::dofs::Vec13;
 
 use super::Simulation;
 

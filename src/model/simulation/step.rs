@@ -2,8 +2,8 @@
 //! contact and pair-change events (docs/model.md §7).
 
 use crate::model::contact_normal::IN_PLANE;
+use crate::model::dofs::NDOF;
 use crate::model::mesh_force::{PairKind, Solution, APPROACH, FAULT, MAX_DIRS, RECESS};
-use crate::model::system::NDOF;
 
 use super::mesh::EMPTY;
 use super::modal_integrator::{History, Participations, StepCache};
