@@ -13,7 +13,7 @@ impl UniformTable {
         assert!(n >= 2 && x1 > x0);
         let dx = (x1 - x0) / (n - 1) as f64;
         let values = (0..n).map(|i| [f(x0 + dx * i as f64)]).collect();
-        UniformTable(UniformTableN { x0, inv_dx: 1.0 / dx, values })
+        UniformTable(UniformTableN::with_spacing(x0, 1.0 / dx, values))
     }
 
     pub fn from_values(x0: f64, x1: f64, values: Vec<f64>) -> Self {
@@ -81,37 +81,43 @@ pub struct UniformTableN<const N: usize> {
     x0: f64,
     inv_dx: f64,
     values: Vec<[f64; N]>,
+    /// The last node's index as a number, for the lookup's range test.
+    last: f64,
 }
 
 impl<const N: usize> UniformTableN<N> {
     pub fn from_values(x0: f64, x1: f64, values: Vec<[f64; N]>) -> Self {
         assert!(values.len() >= 2 && x1 > x0);
-        UniformTableN { x0, inv_dx: (values.len() - 1) as f64 / (x1 - x0), values }
+        Self::with_spacing(x0, (values.len() - 1) as f64 / (x1 - x0), values)
+    }
+
+    fn with_spacing(x0: f64, inv_dx: f64, values: Vec<[f64; N]>) -> Self {
+        UniformTableN { x0, inv_dx, last: (values.len() - 1) as f64, values }
     }
 
     /// Linear interpolation of all N, clamped to the end values outside the range.
     #[inline]
     pub fn eval(&self, x: f64) -> [f64; N] {
         let t = (x - self.x0) * self.inv_dx;
-        let last = self.values.len() - 1;
         if t <= 0.0 {
             return self.values[0];
         }
         // The cell is trunc(t): at or past the last node (t >= last, as last is a whole number)
         // the end value. A NaN t passes both tests and takes cell 0, as `t as usize` would.
-        let lastf = last as f64;
-        if t >= lastf {
-            return self.values[last];
+        if t >= self.last {
+            return self.values[self.values.len() - 1];
         }
-        let i = if t < lastf {
+        let i = if t < self.last {
             // SAFETY: 0 < t < last here, so t is finite and trunc(t) fits an i64 (last < 2^53, a
             // Vec's length); the one conversion instruction then gives what `t as usize` would,
             // without its saturation checks (the table lookups are the step loop's hottest code).
-            unsafe { t.to_int_unchecked::<i64>() as usize }
+            unsafe { t.to_int_unchecked::<i64>() }
         } else {
             0
         };
+        // i64 to f64 is one instruction, usize to f64 several; the same whole number either way.
         let f = t - i as f64;
+        let i = i as usize;
         // One bounds check for both nodes.
         let [a, b] = &self.values[i..i + 2] else { unreachable!("a two-node slice") };
         std::array::from_fn(|k| a[k] + (b[k] - a[k]) * f)
