@@ -1,8 +1,8 @@
 //! What users and tests inspect of the mesh now: every pair that can touch, with its geometry and
 //! force, and the generalised mesh force for an independent integrator.
 
-use crate::model::mesh_force::{PairKind, Piece, MAX_DIRS};
 use crate::model::dofs::Vec13;
+use crate::model::mesh_force::{PairKind, Piece, MAX_DIRS};
 
 use super::Simulation;
 

@@ -3,7 +3,7 @@
 
 use crate::model::contact_normal::IN_PLANE;
 use crate::model::dofs::NDOF;
-use crate::model::mesh_force::{PairKind, Solution, APPROACH, FAULT, MAX_DIRS, RECESS};
+use crate::model::mesh_force::{PairKind, APPROACH, FAULT, MAX_DIRS, RECESS};
 
 use super::mesh::EMPTY;
 use super::modal_integrator::{History, Participations, StepCache};
@@ -248,13 +248,15 @@ impl Simulation {
         let c = &mut *out.part;
         // The end of the step for a solution: free response plus the departure force's.
         let m = &self.modal;
-        let apply = |st: &mut State, c: &Participations, sol: &Solution| {
-            m.end_of_step(&free, c, &pos.present, &sol.p, &mut st.eta, &mut st.eta_dot, &mut st.mesh_modal)
+        // The solve writes the state's own solution: no copy of it at the end.
+        let State { eta, eta_dot, mesh_modal, solution, .. } = st;
+        let apply = |c: &Participations, p: &[f64; MAX_DIRS], eta: &mut [f64; NDOF], eta_dot: &mut [f64; NDOF], fm: &mut [f64; NDOF]| {
+            m.end_of_step(&free, c, &pos.present, p, eta, eta_dot, fm)
         };
         // Corner pairs carry load a small share of the time. First solve without them; if their
         // exact end-of-step compressions are then all <= 0 they are open, contribute nothing to
         // the other equations, and the reduced solution is the full one. Else solve with all.
-        let sol = if corners {
+        if corners {
             let mut reduced = pos.pairs;
             for p in reduced[..pos.n].iter_mut().filter(|p| p.kind != PairKind::Path) {
                 *p = EMPTY;
@@ -264,25 +266,23 @@ impl Simulation {
             // the terms of their (zero) forces in the modal sum have always been.
             c[APPROACH] = [0.0; NDOF];
             c[RECESS] = [0.0; NDOF];
-            let mut sol = self.contact.step(m, &reduced[..pos.n], &present, &pos.normals, eta_f, w, c);
-            apply(st, c, &sol);
-            let x = m.physical(&st.eta);
+            *solution = self.contact.step(m, &reduced[..pos.n], &present, &pos.normals, eta_f, w, c);
+            apply(c, &solution.p, eta, eta_dot, mesh_modal);
+            let x = m.physical(eta);
             let q = IN_PLANE.map(|d| x[d]);
             for d in [APPROACH, RECESS].into_iter().filter(|&d| pos.present[d]) {
-                sol.y[d] = pos.normals[d].approach(&q);
+                solution.y[d] = pos.normals[d].approach(&q);
             }
-            let closed = pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&sol.y) > 0.0);
+            let closed =
+                pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&solution.y) > 0.0);
             if closed {
-                sol = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
-                apply(st, c, &sol);
+                *solution = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
+                apply(c, &solution.p, eta, eta_dot, mesh_modal);
             }
-            sol
         } else {
-            let sol = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
-            apply(st, c, &sol);
-            sol
-        };
-        st.solution = sol;
+            *solution = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
+            apply(c, &solution.p, eta, eta_dot, mesh_modal);
+        }
         st.fault_angle = pos.fault_angle;
         st.fault_error = pos.fault_error;
     }
