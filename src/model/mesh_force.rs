@@ -325,7 +325,9 @@ fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], dir
 }
 
 /// The common case, only the line of action: scalar Newton. None if it cycles.
-fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Option<Solution> {
+// Always: the solution is then written straight to its place, not copied out of an Option.
+#[inline(always)]
+fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling, out: &mut Solution) -> bool {
     let (a, k) = (c.a[NOMINAL][NOMINAL], c.k_mean);
     let mut y = [c.y_free[NOMINAL], 0.0, 0.0, 0.0];
     let mut ev = law.evaluate(pairs, &y);
@@ -333,29 +335,36 @@ fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Option<Solut
         let p = nominal_departure(k, y[0], ev.force[0]);
         let r = y[0] - c.y_free[0] - a * p;
         if r == 0.0 {
-            return Some(Solution { y, p: [p, 0.0, 0.0, 0.0], eval: ev });
+            *out = Solution { y, p: [p, 0.0, 0.0, 0.0], eval: ev };
+            return true;
         }
         let mut next = y;
         next[0] = y[0] - r / (1.0 - a * (k - ev.slope[0]));
         let nev = law.evaluate(pairs, &next);
         if nev.pieces == ev.pieces {
             let p = nominal_departure(k, next[0], nev.force[0]);
-            return Some(Solution { y: next, p: [p, 0.0, 0.0, 0.0], eval: nev });
+            *out = Solution { y: next, p: [p, 0.0, 0.0, 0.0], eval: nev };
+            return true;
         }
         y = next;
         ev = nev;
     }
-    None
+    false
 }
 
 /// Solve `y = y_free + A P(y)`. P is piecewise linear, so Newton is exact once the pieces stop
 /// changing.
 pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
+    let mut s = Solution::default();
+    solve_into(law, pairs, c, &mut s);
+    s
+}
+
+/// `solve`, into `out` (the step's state: no copy of the solution on the way).
+pub fn solve_into(law: &ContactLaw, pairs: &[Pair], c: &Coupling, out: &mut Solution) {
     let dirs = Dirs::of(&c.present);
-    if dirs.n == 1 && dirs.idx[0] == NOMINAL {
-        if let Some(s) = solve_nominal(law, pairs, c) {
-            return s;
-        }
+    if dirs.n == 1 && dirs.idx[0] == NOMINAL && solve_nominal(law, pairs, c, out) {
+        return;
     }
     let mut y = c.y_free;
     let mut ev = law.evaluate(pairs, &y);
@@ -363,7 +372,8 @@ pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
         let p = c.departure(&y, &ev);
         let mut r = c.residual(&dirs, &y, &p);
         if r.iter().all(|&x| x == 0.0) {
-            return Solution { y, p, eval: ev };
+            *out = Solution { y, p, eval: ev };
+            return;
         }
         let mut j = [[0.0; MAX_DIRS]; MAX_DIRS];
         for d in dirs.iter() {
@@ -379,7 +389,8 @@ pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
         let nev = law.evaluate(pairs, &next);
         if nev.pieces == ev.pieces {
             let p = c.departure(&next, &nev);
-            return Solution { y: next, p, eval: nev };
+            *out = Solution { y: next, p, eval: nev };
+            return;
         }
         y = next;
         ev = nev;
@@ -432,5 +443,5 @@ pub fn solve(law: &ContactLaw, pairs: &[Pair], c: &Coupling) -> Solution {
     }
     let ev = law.evaluate(pairs, &y);
     let p = c.departure(&y, &ev);
-    Solution { y, p, eval: ev }
+    *out = Solution { y, p, eval: ev };
 }

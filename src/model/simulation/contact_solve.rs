@@ -24,7 +24,8 @@ impl ContactSolve {
 
     /// The implicit mesh-force solve of one step over the `present` normals: approaches
     /// `y = y_free + A P` with the free response `eta_f` and the end weights `w`; `c`, whose
-    /// nominal row holds the nominal participation, receives the other normals'.
+    /// nominal row holds the nominal participation, receives the other normals'. The solution is
+    /// written to `out`.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn step(
         &self,
@@ -35,7 +36,8 @@ impl ContactSolve {
         eta_f: &[f64; NDOF],
         w: &EndWeights,
         c: &mut Participations,
-    ) -> Solution {
+        out: &mut Solution,
+    ) {
         let na = modal.na;
         modal.moving_participations_into(present, normals, c);
         let mut cp = Coupling { k_mean: self.k_mean, present: *present, ..Default::default() };
@@ -47,7 +49,7 @@ impl ContactSolve {
                 cp.a[e][d] = v;
             }
         }
-        mesh_force::solve(&self.law, pairs, &cp)
+        mesh_force::solve_into(&self.law, pairs, &cp, out)
     }
 
     /// The static solve at a mesh position under brake torque `tb` (docs/model.md §6): the modes

@@ -266,7 +266,7 @@ impl Simulation {
             // the terms of their (zero) forces in the modal sum have always been.
             c[APPROACH] = [0.0; NDOF];
             c[RECESS] = [0.0; NDOF];
-            *solution = self.contact.step(m, &reduced[..pos.n], &present, &pos.normals, eta_f, w, c);
+            self.contact.step(m, &reduced[..pos.n], &present, &pos.normals, eta_f, w, c, solution);
             apply(c, &solution.p, eta, eta_dot, mesh_modal);
             let x = m.physical(eta);
             let q = IN_PLANE.map(|d| x[d]);
@@ -276,11 +276,11 @@ impl Simulation {
             let closed =
                 pos.pairs[..pos.n].iter().any(|p| p.kind != PairKind::Path && p.reachable() && p.drive_compression(&solution.y) > 0.0);
             if closed {
-                *solution = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
+                self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c, solution);
                 apply(c, &solution.p, eta, eta_dot, mesh_modal);
             }
         } else {
-            *solution = self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c);
+            self.contact.step(m, &pos.pairs[..pos.n], &pos.present, &pos.normals, eta_f, w, c, solution);
             apply(c, &solution.p, eta, eta_dot, mesh_modal);
         }
         st.fault_angle = pos.fault_angle;
