@@ -24,6 +24,11 @@ pub(super) struct MeshPosition {
     pub(super) present: [bool; MAX_DIRS],
     pub(super) fault_angle: f64,
     pub(super) fault_error: f64,
+    /// The mesh index this position was found for and the teeth of its slot 0 (pinion, gear):
+    /// the next position, at the same index or one on, takes its teeth from them without the
+    /// two integer divisions of a remainder.
+    index: i64,
+    slot0_teeth: (i64, i64),
 }
 
 pub(super) const EMPTY: Pair =
@@ -38,6 +43,8 @@ impl MeshPosition {
             present: [true, false, false, false],
             fault_angle: 0.0,
             fault_error: 0.0,
+            index: i64::MIN,
+            slot0_teeth: (0, 0),
         }
     }
 }
@@ -133,8 +140,18 @@ impl Mesh {
         let (zp, zg) = self.teeth;
         let alpha = geo.pressure_angle;
         let nominal = self.nominal;
-        // Slot 0 holds the pair one base pitch younger than the newest in the path: the next teeth.
-        let (mut j, mut k) = ((index + 1).rem_euclid(zp), (index + 1).rem_euclid(zg));
+        // Slot 0 holds the pair one base pitch younger than the newest in the path: the next teeth,
+        // (index + 1) modulo each gear's teeth.
+        let (mut j, mut k) = if pos.index == index {
+            pos.slot0_teeth
+        } else if pos.index.checked_add(1) == Some(index) {
+            let (j, k) = pos.slot0_teeth;
+            (if j + 1 == zp { 0 } else { j + 1 }, if k + 1 == zg { 0 } else { k + 1 })
+        } else {
+            ((index + 1).rem_euclid(zp), (index + 1).rem_euclid(zg))
+        };
+        pos.index = index;
+        pos.slot0_teeth = (j, k);
         pos.n = 0;
         pos.normals[NOMINAL] = nominal;
         pos.present = [true, false, false, false];
