@@ -8,12 +8,39 @@
 //! Each case runs 0.1 s under inputs that change every few communication steps (a speed ramp, a
 //! torque step), reads every output after each, and folds their bits (FNV-1a over `to_bits`).
 use geardyn::model::parameters::ContactModel;
-use geardyn::model::{Inputs, Parameters, Simulation};
+use geardyn::model::{Inputs, Outputs, Parameters, Simulation};
 
 fn fold(h: &mut u64, x: f64) {
     for b in x.to_bits().to_le_bytes() {
         *h ^= b as u64;
         *h = h.wrapping_mul(0x100_0000_01b3);
+    }
+}
+
+/// Every output's bits.
+fn fold_outputs(h: &mut u64, o: &Outputs) {
+    let arrays = [o.pinion_bearing_force, o.gear_bearing_force, o.pinion_acceleration, o.gear_acceleration, o.vibration_acceleration];
+    for x in arrays.iter().flatten() {
+        fold(h, *x);
+    }
+    for x in [
+        o.time,
+        o.mesh_contact_angle,
+        o.mesh_force,
+        o.mesh_stiffness,
+        o.mesh_transmission_error,
+        o.fault_displacement_error,
+        o.fault_contact_angle,
+        o.pinion_angle,
+        o.pinion_speed,
+        o.gear_angle,
+        o.gear_speed,
+        o.brake_speed,
+        o.motor_torque,
+        o.damping_power,
+        o.mesh_pairs_in_contact as f64,
+    ] {
+        fold(h, x);
     }
 }
 
@@ -32,30 +59,7 @@ fn run(p: Parameters) -> (u64, usize) {
             n += s.drive_contact() as usize;
         })
         .expect("finite");
-        let o = sim.outputs();
-        let arrays = [o.pinion_bearing_force, o.gear_bearing_force, o.pinion_acceleration, o.gear_acceleration, o.vibration_acceleration];
-        for x in arrays.iter().flatten() {
-            fold(&mut h, *x);
-        }
-        for x in [
-            o.time,
-            o.mesh_contact_angle,
-            o.mesh_force,
-            o.mesh_stiffness,
-            o.mesh_transmission_error,
-            o.fault_displacement_error,
-            o.fault_contact_angle,
-            o.pinion_angle,
-            o.pinion_speed,
-            o.gear_angle,
-            o.gear_speed,
-            o.brake_speed,
-            o.motor_torque,
-            o.damping_power,
-            o.mesh_pairs_in_contact as f64,
-        ] {
-            fold(&mut h, x);
-        }
+        fold_outputs(&mut h, &sim.outputs());
     }
     fold(&mut h, sensor);
     // What the build derives from the drawn gears: the inspection's classes and the pair's
@@ -65,6 +69,34 @@ fn run(p: Parameters) -> (u64, usize) {
     }
     fold(&mut h, sim.kinematic_error());
     (h, n)
+}
+
+/// The motor turned back and forth and a snapshot restored in the middle: the mesh index falls
+/// and rises, and the step buffers meet positions from before the restore.
+fn run_reversing(p: Parameters) -> u64 {
+    let mut sim = Simulation::new(p).expect("valid case");
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let speed = Inputs::default().motor_speed;
+    let mut snapshot = None;
+    for k in 0..1500 {
+        // Forward, then backward past the start (the index goes negative), then forward again.
+        let sign = if k < 300 {
+            1.0
+        } else if k < 1000 {
+            -1.0
+        } else {
+            1.0
+        };
+        if k == 200 {
+            snapshot = Some(*sim.state());
+        }
+        if k == 1200 {
+            sim.set_state(snapshot.take().expect("taken at step 200"));
+        }
+        sim.advance(4e-5, Inputs { motor_speed: sign * speed, brake_torque: 10.0 }).expect("finite");
+        fold_outputs(&mut h, &sim.outputs());
+    }
+    h
 }
 
 fn main() {
@@ -87,4 +119,6 @@ fn main() {
         let (h, n) = run(p);
         println!("{h:016x} {n:6}  {name}");
     }
+    let h = run_reversing(a.with_fault(3e-3));
+    println!("{h:016x} {:>6}  set A, d = 3 mm, the motor reversed and a snapshot restored", "-");
 }

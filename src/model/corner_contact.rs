@@ -137,7 +137,7 @@ impl<'a> CornerGeometry<'a> {
         let geo = self.geo;
         let rbp = geo.pinion.base;
         let (x, y) = self.gear_tip_corner(s);
-        let q = InvolutePoint::through_if(x, y, rbp, |r| r > rbp)?;
+        let q = InvolutePoint::through_unless(x, y, rbp, |r| r <= rbp)?;
         let beta0_flank = -geo.pressure_angle + s / rbp;
         let gap = q.gap_to(beta0_flank, rbp);
         let psi = q.tangent - q.origin;
@@ -153,7 +153,7 @@ impl<'a> CornerGeometry<'a> {
         let geo = self.geo;
         let rbg = geo.gear.base;
         let (x, y) = self.pinion_tip_corner(s);
-        let q = InvolutePoint::through_if(x - geo.centre_distance, y, rbg, |r| r > rbg)?;
+        let q = InvolutePoint::through_unless(x - geo.centre_distance, y, rbg, |r| r <= rbg)?;
         let gamma_flank = (PI - geo.pressure_angle) + (geo.line_of_action() - s) / rbg;
         // The gear flank leads the corner; the gear must fall back (gamma grow) to close the gap.
         let gap = q.gap_to(gamma_flank, rbg);

@@ -1,6 +1,7 @@
 //! Gear geometry (docs/model.md §1): radii, path of contact, base pitch and contact ratio.
 
-use super::involute::involute;
+// The involute function lives in `involute.rs`; re-exported here, where it used to be.
+pub use super::involute::involute;
 use super::parameters::{ParameterError, Parameters};
 use crate::maths;
 use std::f64::consts::PI;

@@ -35,26 +35,23 @@ pub fn flank_point(r_b: f64, t: f64) -> (f64, f64) {
 }
 
 /// The involute of base circle r_b (centre at the origin) through the point (x, y): the point's
-/// radius, its roll tangent, and the polar angle of the involute's origin on the base circle,
-/// `polar(Q) + inv(arccos(r_b / |Q|))` (none inside the base circle).
+/// roll tangent and the polar angle of the involute's origin on the base circle,
+/// `polar(Q) + inv(arccos(r_b / |Q|))`. There is none inside the base circle: the callers reject
+/// those radii.
 #[derive(Clone, Copy, Debug)]
 pub struct InvolutePoint {
-    pub radius: f64,
     pub tangent: f64,
     pub origin: f64,
 }
 
 impl InvolutePoint {
-    /// The involute through (x, y) where `keep` accepts the point's radius, else None: the
-    /// callers' range of radii (outside the base circle, within a flank), checked before the
-    /// angles are computed.
-    pub fn through_if(x: f64, y: f64, r_b: f64, keep: impl Fn(f64) -> bool) -> Option<Self> {
+    /// The involute through (x, y), or None where `reject` refuses the point's radius: the
+    /// callers' own tests of the radius (inside the base circle, beyond a flank), checked before
+    /// the angles are computed. A reject test, so that a NaN radius passes as it always has.
+    pub fn through_unless(x: f64, y: f64, r_b: f64, reject: impl FnOnce(f64) -> bool) -> Option<Self> {
         let radius = maths::hypot(x, y);
-        keep(radius).then(|| InvolutePoint {
-            radius,
-            tangent: roll_tangent(radius, r_b),
-            origin: maths::atan2(y, x) + polar_angle(radius, r_b),
-        })
+        (!reject(radius))
+            .then(|| InvolutePoint { tangent: roll_tangent(radius, r_b), origin: maths::atan2(y, x) + polar_angle(radius, r_b) })
     }
 
     /// The gap to the flank of the same family whose involute starts at `flank_origin`: two

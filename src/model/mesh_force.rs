@@ -324,7 +324,8 @@ fn solve_small(j: &mut [[f64; MAX_DIRS]; MAX_DIRS], r: &mut [f64; MAX_DIRS], dir
     x
 }
 
-/// The common case, only the line of action: scalar Newton. None if it cycles.
+/// The common case, only the line of action: scalar Newton into `out`. False if it cycles
+/// (`out` untouched).
 // Always: the solution is then written straight to its place, not copied out of an Option.
 #[inline(always)]
 fn solve_nominal(law: &ContactLaw, pairs: &[Pair], c: &Coupling, out: &mut Solution) -> bool {

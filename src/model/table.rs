@@ -92,6 +92,10 @@ impl<const N: usize> UniformTableN<N> {
     }
 
     fn with_spacing(x0: f64, inv_dx: f64, values: Vec<[f64; N]>) -> Self {
+        // `eval`'s unchecked conversion relies on both: the last index exact as an f64, and so
+        // below i64::MAX (a table of zero-sized rows could otherwise be longer).
+        const { assert!(N > 0, "a table has at least one column") };
+        assert!(values.len() <= 1 << 53, "a table of at most 2^53 nodes");
         UniformTableN { x0, inv_dx, last: (values.len() - 1) as f64, values }
     }
 
@@ -108,11 +112,13 @@ impl<const N: usize> UniformTableN<N> {
             return self.values[self.values.len() - 1];
         }
         let i = if t < self.last {
-            // SAFETY: 0 < t < last here, so t is finite and trunc(t) fits an i64 (last < 2^53, a
-            // Vec's length); the one conversion instruction then gives what `t as usize` would,
-            // without its saturation checks (the table lookups are the step loop's hottest code).
+            // SAFETY: 0 < t < last here, so t is finite and trunc(t) < last <= 2^53 fits an i64
+            // (`with_spacing` asserts the bound); the one conversion instruction then gives what
+            // `t as usize` would, without its saturation checks (the table lookups are the step
+            // loop's hottest code).
             unsafe { t.to_int_unchecked::<i64>() }
         } else {
+            // Only a NaN t gets here.
             0
         };
         // i64 to f64 is one instruction, usize to f64 several; the same whole number either way.

@@ -136,8 +136,8 @@ impl ToothFault {
                 let (c, sn) = (maths::cos(gamma0), maths::sin(gamma0));
                 let x = a + c * q.x - sn * q.y;
                 let y = sn * q.x + c * q.y;
-                let q = InvolutePoint::through_if(x, y, rbp, |r| !(r < r_min || r > r_max))?;
-                Some((q.gap_to(beta0_flank, rbp), q.tangent - q.origin))
+                let inv = InvolutePoint::through_unless(x, y, rbp, |r| r < r_min || r > r_max)?;
+                Some((inv.gap_to(beta0_flank, rbp), inv.tangent - inv.origin))
             };
             match flank.closest(&advance) {
                 Some((dist, psi)) => {

@@ -24,11 +24,11 @@ pub(super) struct MeshPosition {
     pub(super) present: [bool; MAX_DIRS],
     pub(super) fault_angle: f64,
     pub(super) fault_error: f64,
-    /// The mesh index this position was found for and the teeth of its slot 0 (pinion, gear):
-    /// the next position, at the same index or one on, takes its teeth from them without the
-    /// two integer divisions of a remainder.
-    index: i64,
-    slot0_teeth: (i64, i64),
+    /// The mesh index `at_into` last filled this buffer for, and the teeth of its slot 0 (pinion,
+    /// gear): always ((index + 1) mod z_p, (index + 1) mod z_g), written by `at_into` alone. The
+    /// next `at_into` on this buffer, at the same index or one on, takes its teeth from them
+    /// without the two integer divisions of a remainder. None until then.
+    found: Option<(i64, (i64, i64))>,
 }
 
 pub(super) const EMPTY: Pair =
@@ -43,8 +43,7 @@ impl MeshPosition {
             present: [true, false, false, false],
             fault_angle: 0.0,
             fault_error: 0.0,
-            index: i64::MIN,
-            slot0_teeth: (0, 0),
+            found: None,
         }
     }
 }
@@ -142,16 +141,15 @@ impl Mesh {
         let nominal = self.nominal;
         // Slot 0 holds the pair one base pitch younger than the newest in the path: the next teeth,
         // (index + 1) modulo each gear's teeth.
-        let (mut j, mut k) = if pos.index == index {
-            pos.slot0_teeth
-        } else if pos.index.checked_add(1) == Some(index) {
-            let (j, k) = pos.slot0_teeth;
-            (if j + 1 == zp { 0 } else { j + 1 }, if k + 1 == zg { 0 } else { k + 1 })
-        } else {
-            ((index + 1).rem_euclid(zp), (index + 1).rem_euclid(zg))
+        let (mut j, mut k) = match pos.found {
+            Some((i, teeth)) if i == index => teeth,
+            // One on; not onto i64::MAX, where index + 1 below wraps (as it always has).
+            Some((i, (j, k))) if index < i64::MAX && i.checked_add(1) == Some(index) => {
+                (if j + 1 == zp { 0 } else { j + 1 }, if k + 1 == zg { 0 } else { k + 1 })
+            }
+            _ => ((index + 1).rem_euclid(zp), (index + 1).rem_euclid(zg)),
         };
-        pos.index = index;
-        pos.slot0_teeth = (j, k);
+        pos.found = Some((index, (j, k)));
         pos.n = 0;
         pos.normals[NOMINAL] = nominal;
         pos.present = [true, false, false, false];

@@ -231,7 +231,7 @@ impl ModalIntegrator {
     /// The free response of a step from modal displacements `eta`, velocities `eta_dot`, start
     /// mesh force `m0` and the last step's `m_prev`, under brake torque `tb`: the end of the step
     /// with its end-of-step departure force at zero, and the response to that force.
-    // Always: so its result is built in the caller's frame, not copied there (416 bytes a substep).
+    // Always: so its result is built in the caller's frame, not copied there (424 bytes a substep).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn free_response(
