@@ -19,6 +19,24 @@ fn main() {
         }
         return;
     }
+    // FMU=1: through the FMU's model (the sensor and the online synchronous average after every
+    // internal step, the outputs published every communication step), 20 steps a second.
+    if std::env::var("FMU").is_ok_and(|v| v == "1") {
+        use geardyn::fmi_layer::{CoSimulation, Value};
+        use geardyn::fmu::GearDynFmu;
+        let table = GearDynFmu::table();
+        let mut values = table.start_values();
+        values.set(table.index("fault.diameter"), Value::Real(3e-3));
+        let mut m = GearDynFmu::build(&values).unwrap();
+        let seconds: f64 = std::env::var("SECONDS").map(|s| s.parse().expect("seconds")).unwrap_or(1.0);
+        let n = (seconds / 0.05).round().max(1.0) as usize;
+        for _ in 0..n {
+            m.do_step(seconds / n as f64, &values).unwrap();
+            m.publish(&mut values);
+        }
+        println!("{}", values.real(table.index("sa.rms")));
+        return;
+    }
     let mut sim = Simulation::new(p).unwrap();
     let mut s = 0.0;
     // SECONDS: simulated time (default 4 s); a short run suits valgrind --tool=callgrind.
