@@ -305,3 +305,27 @@ fn bodies_far_beyond_the_gear_pair_s_scale_are_refused_at_the_build_never_starte
     p.pinion.polar_inertia = 1e4;
     assert!(Simulation::new(p).is_err());
 }
+
+#[test]
+fn a_state_whose_mesh_index_is_beyond_any_run_is_refused_and_one_within_steps_on() {
+    // A restored state's mesh index is checked like its other numbers: near i64::MAX the next
+    // teeth's index + 1 would overflow.
+    let sim = Simulation::new(Parameters::set_a().with_fault(3e-3)).unwrap();
+    for index in [i64::MAX, i64::MIN, (1 << 53) + 1, -(1 << 53) - 1] {
+        let mut s = *sim.state();
+        s.mesh_index = index;
+        let e = sim.check_state(&s).expect_err("an index beyond the bound");
+        assert!(e.contains("mesh index") && e.contains(&index.to_string()), "{e}");
+    }
+    // At the bound, forward and backward: the state is taken and steps to finite values.
+    for (index, speed) in [(1i64 << 53, 1.0), (-(1i64 << 53), -1.0)] {
+        let mut s = *sim.state();
+        s.mesh_index = index;
+        assert!(sim.check_state(&s).is_ok(), "index {index}");
+        let mut other = Simulation::new(Parameters::set_a().with_fault(3e-3)).unwrap();
+        other.set_state(s);
+        let inputs = Inputs { motor_speed: speed * Inputs::default().motor_speed, ..Inputs::default() };
+        other.advance(1e-3, inputs).unwrap();
+        assert!(other.outputs().mesh_force.is_finite(), "index {index}");
+    }
+}

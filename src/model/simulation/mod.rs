@@ -144,6 +144,9 @@ pub struct State {
 
 pub use super::mesh_force::MAX_PAIRS;
 
+/// Largest |mesh index| a state may hold (`check_state`).
+const MAX_MESH_INDEX: u64 = 1 << 53;
+
 /// A simulation composes three parts, each in its own file: the mesh (which pairs touch where,
 /// `mesh.rs`), the modal integrator (the modes and their exact step, `modal_integrator.rs`) and
 /// the contact solve (the mesh force under the contact law, `contact_solve.rs`); it owns the
@@ -357,6 +360,12 @@ impl Simulation {
         }
         if !(s.mesh_travel >= 0.0 && s.mesh_travel < self.mesh.geo.base_pitch) {
             return Err(format!("mesh travel {} m in the state lies outside the base pitch", s.mesh_travel));
+        }
+        // The mesh index counts base pitches run (about 700 a second): 2^53 of them take 400 000
+        // years. Past that bound the index's arithmetic (index + 1 for the next teeth) could
+        // overflow.
+        if s.mesh_index.unsigned_abs() > MAX_MESH_INDEX {
+            return Err(format!("mesh index {} in the state lies beyond the bound ±2^53 base pitches", s.mesh_index));
         }
         if s.history_step < 0.0 {
             return Err(format!("the state's last step length {} s is negative", s.history_step));
