@@ -240,6 +240,39 @@ fn the_fault_changes_the_response_once_per_gear_revolution() {
     assert!(run_max(0.0).is_empty());
 }
 
+/// Threads that ask a cache for the same gears at once share one build of their tables: the
+/// others wait for it instead of building them again (and holding a second copy); gears that do
+/// not build leave no entry behind.
+#[test]
+fn threads_asking_for_the_same_gears_at_once_share_one_build() {
+    use geardyn::model::simulation::BuildCache;
+    use std::sync::{Arc, Barrier};
+    let cache = Arc::new(BuildCache::new());
+    let threads = 4;
+    let barrier = Arc::new(Barrier::new(threads));
+    let geometries: Vec<usize> = (0..threads as u64)
+        .map(|seed| {
+            let (cache, barrier) = (cache.clone(), barrier.clone());
+            std::thread::spawn(move || {
+                barrier.wait();
+                let p = Parameters::set_a().with_fault(3e-3).with_seed(seed);
+                let sim = Simulation::with_cache(p, Inputs::default(), &cache).unwrap();
+                sim.geometry() as *const _ as usize
+            })
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .map(|t| t.join().unwrap())
+        .collect();
+    assert!(geometries.iter().all(|&g| g == geometries[0]), "{threads} threads built their own tables: {geometries:x?}");
+    // A fault too deep for the tooth is refused, twice alike (no empty entry is left to find).
+    let bad = Parameters::set_a().with_fault(9e-3);
+    for _ in 0..2 {
+        let e = Simulation::with_cache(bad.clone(), Inputs::default(), &cache).err().expect("refused");
+        assert_eq!(e.name, "fault.diameter", "{e}");
+    }
+}
+
 /// A build from a cache is the build without it, bit for bit, and the cache tells gears apart:
 /// a second seed of the same gears takes their tables, another fault or another law gets its own.
 #[test]

@@ -49,10 +49,15 @@ pub(super) fn build(params: &Parameters) -> Result<Shared, ParameterError> {
 }
 
 /// Tables keyed by the parameters with the seed left out; a few entries, the oldest dropped first.
-/// Shared between threads (a lock around the lookup; a build runs outside it).
+/// Shared between threads: a lock around the list, and one per entry that is held while the
+/// entry's tables are built, so that a second thread asking for the same gears waits for them
+/// rather than building them again.
 pub struct BuildCache {
-    entries: Mutex<Vec<(Parameters, Shared)>>,
+    entries: Mutex<Vec<(Parameters, Slot)>>,
 }
+
+/// An entry's tables, None until built.
+type Slot = Arc<Mutex<Option<Shared>>>;
 
 const ENTRIES: usize = 8;
 
@@ -70,17 +75,38 @@ impl BuildCache {
     /// The seed-independent parts for `params`, from the cache or built (and cached).
     pub(super) fn shared(&self, params: &Parameters) -> Result<Shared, ParameterError> {
         let key = Parameters { seed: 0, ..params.clone() };
+        // A panic while a lock was held leaves nothing half-written here: go on with the data.
         let lock = || self.entries.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, s)) = lock().iter().find(|(k, _)| *k == key) {
+        let slot = {
+            let mut cache = lock();
+            match cache.iter().find(|(k, _)| *k == key) {
+                Some((_, slot)) => slot.clone(),
+                None => {
+                    if cache.len() >= ENTRIES {
+                        cache.remove(0);
+                    }
+                    let slot = Slot::default();
+                    cache.push((key, slot.clone()));
+                    slot
+                }
+            }
+        };
+        let mut tables = slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(s) = tables.as_ref() {
             return Ok(s.clone());
         }
-        let s = build(params)?;
-        let mut cache = lock();
-        if cache.len() >= ENTRIES {
-            cache.remove(0);
+        match build(params) {
+            Ok(s) => {
+                *tables = Some(s.clone());
+                Ok(s)
+            }
+            Err(e) => {
+                // Parameters that do not build leave no entry behind.
+                drop(tables);
+                lock().retain(|(_, other)| !Arc::ptr_eq(other, &slot));
+                Err(e)
+            }
         }
-        cache.push((key, s.clone()));
-        Ok(s)
     }
 
     /// Empty the cache and free its tables and its own buffer (`clear` alone keeps the buffer,
