@@ -28,6 +28,16 @@ fn main() {
         let mut values = table.start_values();
         values.set(table.index("fault.diameter"), Value::Real(3e-3));
         let mut m = GearDynFmu::build(&values).unwrap();
+        // With BUILDS=n: only build n more seeds through the FMU's model (its process cache).
+        if let Ok(n) = std::env::var("BUILDS") {
+            for seed in 1..=n.parse::<i32>().expect("builds") {
+                values.set(table.index("seed"), Value::Integer(seed));
+                m = GearDynFmu::build(&values).unwrap();
+            }
+            m.publish(&mut values);
+            println!("{}", values.real(table.index("sa.rms")));
+            return;
+        }
         let seconds: f64 = std::env::var("SECONDS").map(|s| s.parse().expect("seconds")).unwrap_or(1.0);
         let n = (seconds / 0.05).round().max(1.0) as usize;
         for _ in 0..n {
