@@ -241,8 +241,7 @@ fn the_fault_changes_the_response_once_per_gear_revolution() {
 }
 
 /// Threads that ask a cache for the same gears at once share one build of their tables: the
-/// others wait for it instead of building them again (and holding a second copy); gears that do
-/// not build leave no entry behind.
+/// others wait for it instead of building them again (and holding a second copy).
 #[test]
 fn threads_asking_for_the_same_gears_at_once_share_one_build() {
     use geardyn::model::simulation::BuildCache;
@@ -265,7 +264,7 @@ fn threads_asking_for_the_same_gears_at_once_share_one_build() {
         .map(|t| t.join().unwrap())
         .collect();
     assert!(geometries.iter().all(|&g| g == geometries[0]), "{threads} threads built their own tables: {geometries:x?}");
-    // A fault too deep for the tooth is refused, twice alike (no empty entry is left to find).
+    // A fault too deep for the tooth is refused, twice alike.
     let bad = Parameters::set_a().with_fault(9e-3);
     for _ in 0..2 {
         let e = Simulation::with_cache(bad.clone(), Inputs::default(), &cache).err().expect("refused");
