@@ -85,8 +85,11 @@ pub fn natural_spline_curvature(y: &[f64]) -> Vec<f64> {
 pub fn spline_at(values: &[f64], curvature: &[f64], u: f64) -> f64 {
     let n = values.len();
     let x = u.clamp(0.0, 1.0) * (n - 1) as f64;
-    let i = (x as usize).min(n - 2);
+    // Through i64: the same whole number as through usize (x lies in [0, n - 1], a NaN gives 0),
+    // for fewer instructions each way (the tables and the inspection call this for every node).
+    let i = (x as i64).min(n as i64 - 2);
     let f = x - i as f64;
+    let i = i as usize;
     let (y0, y1) = (values[i], values[i + 1]);
     let linear = y0 + (y1 - y0) * f;
     if curvature.is_empty() {
