@@ -65,6 +65,7 @@ struct NotchedFlank {
     radii: (f64, f64, f64),
 }
 
+/// `involute::flank_point` as a point of this file's geometry.
 fn flank_point(r_b: f64, t: f64) -> P2 {
     let (x, y) = involute::flank_point(r_b, t);
     P2 { x, y }
