@@ -10,10 +10,62 @@ use geardyn::model::profile_deviation::{table_points, ProfileDeviations};
 use geardyn::model::tolerances::FlankTolerances;
 use geardyn::model::{Geometry, Inputs, Parameters, ProfileModel, Simulation};
 
-/// The classes of both gears of a pair.
+/// The classes of both gears of a pair, as their inspection gives them; the class the model
+/// publishes (from the draw's inspection scaled by the level) must be the same.
 fn classes(p: &Parameters) -> (Option<u32>, Option<u32>) {
     let d = ProfileDeviations::new(p).unwrap();
-    (d.inspection(true).class(&d.pinion_frame), d.inspection(false).class(&d.gear_frame))
+    let inspected = (d.inspection(true).class(&d.pinion_frame), d.inspection(false).class(&d.gear_frame));
+    assert_eq!((d.inspected_class(true), d.inspected_class(false)), inspected, "seed {}, grade {}", p.seed, p.pinion.grade);
+    inspected
+}
+
+#[test]
+fn a_drawn_gears_inspection_is_its_draws_scaled_by_the_level() {
+    // Homogeneity of degree one, on which the published class rests: every value of a second
+    // inspection, the gear's, each tooth's and the single-flank trace, equals the draw's at level
+    // 1 times the level, to rounding (relative to the gear's value of that element, since a
+    // tooth's or the trace's can be near zero). Uniform and top levels, with and without pitch.
+    let cases = (0..20u64).map(|seed| {
+        let mut p = Parameters::set_a().with_grade(5 + (seed % 7) as u32).with_seed(seed);
+        // Top at seeds 1, 5, 9, ..., pitch off at 2, 6, 10, ..., both at 3, 7, 11, ...
+        p.deviation_level = if seed % 4 % 2 == 1 { DeviationLevel::Top } else { DeviationLevel::Uniform };
+        p.pitch_deviations = seed % 4 < 2;
+        p
+    });
+    for p in cases {
+        let seed = p.seed;
+        let d = ProfileDeviations::new(&p).unwrap();
+        for g in [&d.pinion, &d.gear] {
+            let GearFlanks::AsManufactured(g) = g else { panic!("set A's gears are drawn as manufactured") };
+            let (a, b) = (g.inspection(), g.unit_inspection().scaled(g.level));
+            // Far enough from 1 that a value left unscaled fails the 1e-12 below.
+            assert!(g.level > 0.0 && (g.level - 1.0).abs() > 1e-6, "seed {seed}: level {}", g.level);
+            let close = |name: &str, x: f64, y: f64, scale: f64| {
+                assert!((x - y).abs() <= 1e-12 * scale, "seed {seed}, {name}: inspected {x:e}, scaled {y:e} (scale {scale:e})")
+            };
+            let gear = |name: &str, x: f64, y: f64| close(name, x, y, x.abs().max(y.abs()));
+            gear("F_alpha", a.profile_total, b.profile_total);
+            gear("f_f_alpha", a.profile_form, b.profile_form);
+            gear("f_H_alpha", a.profile_slope, b.profile_slope);
+            close("f_H_alpha,m", a.profile_slope_mean, b.profile_slope_mean, a.profile_slope);
+            gear("f_p", a.single_pitch, b.single_pitch);
+            gear("F_p", a.cumulative_pitch, b.cumulative_pitch);
+            gear("F_r", a.runout.unwrap(), b.runout.unwrap());
+            gear("F_is", a.composite_total, b.composite_total);
+            gear("f_is", a.composite_tooth, b.composite_tooth);
+            assert_eq!((a.teeth.len(), a.composite_trace.len()), (b.teeth.len(), b.composite_trace.len()), "seed {seed}");
+            for (k, (x, y)) in a.teeth.iter().zip(&b.teeth).enumerate() {
+                close(&format!("tooth {k} F_alpha"), x.profile_total, y.profile_total, a.profile_total);
+                close(&format!("tooth {k} f_f_alpha"), x.profile_form, y.profile_form, a.profile_form);
+                close(&format!("tooth {k} f_H_alpha"), x.profile_slope, y.profile_slope, a.profile_slope);
+                close(&format!("tooth {k} F_p,k"), x.cumulative_pitch, y.cumulative_pitch, a.cumulative_pitch);
+                close(&format!("tooth {k} f_p,k"), x.single_pitch, y.single_pitch, a.single_pitch);
+            }
+            for (i, (x, y)) in a.composite_trace.iter().zip(&b.composite_trace).enumerate() {
+                close(&format!("single-flank trace {i}"), *x, *y, a.composite_total);
+            }
+        }
+    }
 }
 
 #[test]

@@ -80,6 +80,9 @@ pub struct ManufacturedGear {
     pub eccentricity_phase: f64,
     pub roughness: f64,
     pub teeth: Vec<ManufacturedTooth>,
+    /// The draw's inspection of the gear at level 1, which set the level's window: of the gear as
+    /// `draw` made it (private, so that nothing but `draw` sets it).
+    unit_inspection: GearInspection,
 }
 
 /// P2 and P3 of x in [-1, 1] over the evaluation range.
@@ -125,6 +128,8 @@ impl ManufacturedGear {
             eccentricity_phase,
             roughness: s.roughness,
             teeth,
+            // Set below, from this gear's own deviations.
+            unit_inspection: GearInspection::default(),
         };
         // The common form's shape scaled to a form deviation of 1 (the weights are never both 0
         // but with probability 0; then the form is absent).
@@ -145,7 +150,24 @@ impl ManufacturedGear {
             DeviationLevel::Uniform => lo + (hi - lo) * (1.0 - level_draw),
             DeviationLevel::Top => hi,
         };
+        gear.unit_inspection = unit;
         gear
+    }
+
+    /// The draw's inspection of the gear at level 1.
+    pub fn unit_inspection(&self) -> &GearInspection {
+        &self.unit_inspection
+    }
+
+    /// The class the inspection of the gear as drawn gives, from the draw's inspection scaled by
+    /// the level rather than a second inspection (which the FMU would otherwise pay at every
+    /// build; docs/results.md, "Speed"). The same class as `inspection().class(..)`: the scaled
+    /// values differ from a second inspection's by rounding, a relative 1e-14 or so, and
+    /// `level_window` keeps the level a relative 1e-9 inside the window in which every element
+    /// is within grade Q and one beyond grade Q-1 (tests/as_manufactured.rs compares the two
+    /// over seeds and grades). After a change to the gear's public fields, use `inspection()`.
+    pub fn inspected_class(&self) -> Option<u32> {
+        self.unit_inspection.scaled(self.level).class(&self.frame)
     }
 
     /// Eccentricity's displacement of tooth k's flank at u along the line of action, before the level.

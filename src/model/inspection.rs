@@ -45,7 +45,7 @@ pub struct ToothInspection {
 }
 
 /// One gear's report, m.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct GearInspection {
     pub teeth: Vec<ToothInspection>,
     pub profile_total: f64,
@@ -131,6 +131,34 @@ impl GearInspection {
     pub fn element_class(&self, e: Element, frame: &FlankFrame) -> Option<u32> {
         let v = self.value(e)?;
         CLASSES.into_iter().find(|&q| v <= e.tolerance(&FlankTolerances::iso1328(q, frame.module, frame.reference_diameter)))
+    }
+
+    /// The report of the same gear with every deviation scaled by k > 0: each value is
+    /// homogeneous of degree one in the deviations (ranges, maxima, a least-squares slope, a mean),
+    /// so this is the inspection of the scaled gear up to rounding.
+    pub fn scaled(&self, k: f64) -> GearInspection {
+        // A negative k would turn ranges negative: not a scaled gear's report.
+        debug_assert!(k > 0.0, "scaled by {k}");
+        let tooth = |t: &ToothInspection| ToothInspection {
+            profile_total: k * t.profile_total,
+            profile_form: k * t.profile_form,
+            profile_slope: k * t.profile_slope,
+            cumulative_pitch: k * t.cumulative_pitch,
+            single_pitch: k * t.single_pitch,
+        };
+        GearInspection {
+            teeth: self.teeth.iter().map(tooth).collect(),
+            profile_total: k * self.profile_total,
+            profile_form: k * self.profile_form,
+            profile_slope: k * self.profile_slope,
+            profile_slope_mean: k * self.profile_slope_mean,
+            single_pitch: k * self.single_pitch,
+            cumulative_pitch: k * self.cumulative_pitch,
+            runout: self.runout.map(|r| k * r),
+            composite_total: k * self.composite_total,
+            composite_tooth: k * self.composite_tooth,
+            composite_trace: self.composite_trace.iter().map(|v| k * v).collect(),
+        }
     }
 
     /// The gear's class: its worst measured element's (None: beyond class 12).

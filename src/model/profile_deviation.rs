@@ -248,6 +248,17 @@ impl ProfileDeviations {
         inspection::inspect(frame, teeth.len(), |k, u| if on { teeth[k](u) } else { 0.0 }, runout.as_deref())
     }
 
+    /// The class the inspection of the pinion (true) or the gear gives (None: beyond class 12):
+    /// `inspection(pinion).class(..)`, which a gear drawn as manufactured, with its deviations
+    /// on, knows from its draw.
+    pub fn inspected_class(&self, pinion: bool) -> Option<u32> {
+        let (flanks, frame) = if pinion { (&self.pinion, &self.pinion_frame) } else { (&self.gear, &self.gear_frame) };
+        match flanks {
+            GearFlanks::AsManufactured(g) if self.enabled => g.inspected_class(),
+            _ => self.inspection(pinion).class(frame),
+        }
+    }
+
     /// The unloaded transmission error of the pair over its hunting cycle, m along the line of
     /// action, sampled `per_pitch` times a base pitch: at each mesh travel the pair in the path
     /// with the most material leads (the tables the mesh uses).

@@ -297,7 +297,7 @@ impl Simulation {
     fn derived(&self) -> &([Option<u32>; 2], f64) {
         self.derived.get_or_init(|| {
             let p = &self.mesh.profiles;
-            ([self.inspection(true).class(&p.pinion_frame), self.inspection(false).class(&p.gear_frame)], p.kinematic_error(&self.mesh.geo))
+            ([p.inspected_class(true), p.inspected_class(false)], p.kinematic_error(&self.mesh.geo))
         })
     }
 
