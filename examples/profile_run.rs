@@ -9,19 +9,25 @@ fn main() {
         p.corner_contact = false;
     }
     // BUILDS=n: only build n more seeds of the same gears (the per-seed build, from the build
-    // cache), for its profile.
-    if let Ok(n) = std::env::var("BUILDS") {
+    // cache), for its profile; with DERIVED=1 each also computes what the FMU publishes of it
+    // after its build (the inspected classes and the kinematic error).
+    let fmu = std::env::var("FMU").is_ok_and(|v| v == "1");
+    if let (false, Ok(n)) = (fmu, std::env::var("BUILDS")) {
         let n: u64 = n.parse().expect("builds");
+        let derived = std::env::var("DERIVED").is_ok_and(|v| v == "1");
         let cache = BuildCache::new();
         let _ = Simulation::with_cache(p.clone(), Inputs::default(), &cache).unwrap();
         for seed in 1..=n {
-            let _ = Simulation::with_cache(p.clone().with_seed(seed), Inputs::default(), &cache).unwrap();
+            let sim = Simulation::with_cache(p.clone().with_seed(seed), Inputs::default(), &cache).unwrap();
+            if derived {
+                std::hint::black_box((sim.inspected_grade(true), sim.kinematic_error()));
+            }
         }
         return;
     }
     // FMU=1: through the FMU's model (the sensor and the online synchronous average after every
     // internal step, the outputs published every communication step), 20 steps a second.
-    if std::env::var("FMU").is_ok_and(|v| v == "1") {
+    if fmu {
         use geardyn::fmi_layer::{CoSimulation, Value};
         use geardyn::fmu::GearDynFmu;
         let table = GearDynFmu::table();

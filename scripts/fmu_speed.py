@@ -3,7 +3,9 @@ steps, and what a run costs before its first step, fresh (fmpy extracts, loads a
 the FMU, as simulate_fmu does for every run) and through geardyn.study.Runner (one instance kept
 loaded and reset, as the study's workers do). Medians of repeated runs; set A, d = 3 mm.
 
-    .venv/bin/python scripts/fmu_speed.py [--repeats 5]
+    .venv/bin/python scripts/fmu_speed.py [--repeats 5] [--fmu PATH]
+
+--fmu times another build of GearDyn.fmu (an earlier commit's, to pair with today's).
 """
 import argparse
 import statistics
@@ -20,8 +22,9 @@ START = {"fault.diameter": 3e-3}
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--fmu", help="the FMU to time (default: the one fmu-build wrote)")
     args = ap.parse_args()
-    path = str(fmu("GearDyn"))
+    path = args.fmu or str(fmu("GearDyn"))
     fresh, reused, speed = [], [], []
     for seed in range(args.repeats):
         t0 = time.perf_counter()
