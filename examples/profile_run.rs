@@ -34,13 +34,15 @@ fn main() {
         let mut values = table.start_values();
         values.set(table.index("fault.diameter"), Value::Real(3e-3));
         let mut m = GearDynFmu::build(&values).unwrap();
-        // With BUILDS=n: only build n more seeds through the FMU's model (its process cache).
+        // With BUILDS=n: only build n more seeds through the FMU's model (its process cache),
+        // each published once after its build, as an importer reads a new instance's values.
         if let Ok(n) = std::env::var("BUILDS") {
+            m.publish(&mut values);
             for seed in 1..=n.parse::<i32>().expect("builds") {
                 values.set(table.index("seed"), Value::Integer(seed));
                 m = GearDynFmu::build(&values).unwrap();
+                m.publish(&mut values);
             }
-            m.publish(&mut values);
             println!("{}", values.real(table.index("sa.rms")));
             return;
         }
