@@ -250,7 +250,8 @@ impl ProfileDeviations {
 
     /// The class the inspection of the pinion (true) or the gear gives (None: beyond class 12):
     /// `inspection(pinion).class(..)`, which a gear drawn as manufactured, with its deviations
-    /// on, knows from its draw.
+    /// on, knows from its draw. A drawn gear changed after its draw (its fields are public)
+    /// keeps its draw's class here: ask `inspection(pinion)` for the changed gear's.
     pub fn inspected_class(&self, pinion: bool) -> Option<u32> {
         let (flanks, frame) = if pinion { (&self.pinion, &self.pinion_frame) } else { (&self.gear, &self.gear_frame) };
         match flanks {
