@@ -24,9 +24,11 @@ fn a_drawn_gears_inspection_is_its_draws_scaled_by_the_level() {
     // Homogeneity of degree one, on which the published class rests: every value of a second
     // inspection, the gear's, each tooth's and the single-flank trace, equals the draw's at level
     // 1 times the level, to rounding (relative to the gear's value of that element, since a
-    // tooth's or the trace's can be near zero). Uniform and top levels, with and without pitch.
+    // tooth's or the trace's can be near zero). Both sets, uniform and top levels, with and
+    // without pitch.
     let cases = (0..20u64).map(|seed| {
-        let mut p = Parameters::set_a().with_grade(5 + (seed % 7) as u32).with_seed(seed);
+        let set = if seed < 10 { Parameters::set_a() } else { Parameters::set_b() };
+        let mut p = set.with_grade(5 + (seed % 7) as u32).with_seed(seed);
         // Top at seeds 1, 5, 9, ..., pitch off at 2, 6, 10, ..., both at 3, 7, 11, ...
         p.deviation_level = if seed % 4 % 2 == 1 { DeviationLevel::Top } else { DeviationLevel::Uniform };
         p.pitch_deviations = seed % 4 < 2;
@@ -36,7 +38,7 @@ fn a_drawn_gears_inspection_is_its_draws_scaled_by_the_level() {
         let seed = p.seed;
         let d = ProfileDeviations::new(&p).unwrap();
         for g in [&d.pinion, &d.gear] {
-            let GearFlanks::AsManufactured(g) = g else { panic!("set A's gears are drawn as manufactured") };
+            let GearFlanks::AsManufactured(g) = g else { panic!("the sets' gears are drawn as manufactured") };
             let (a, b) = (g.inspection(), g.unit_inspection().scaled(g.level));
             // Far enough from 1 that a value left unscaled fails the 1e-12 below.
             assert!(g.level > 0.0 && (g.level - 1.0).abs() > 1e-6, "seed {seed}: level {}", g.level);

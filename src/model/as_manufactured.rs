@@ -159,13 +159,10 @@ impl ManufacturedGear {
         &self.unit_inspection
     }
 
-    /// The class the inspection of the gear as drawn gives, from the draw's inspection scaled by
-    /// the level rather than a second inspection (which the FMU would otherwise pay at every
-    /// build; docs/results.md, "Speed"). The same class as `inspection().class(..)`: the scaled
-    /// values differ from a second inspection's by rounding, a relative 1e-14 or so, and
-    /// `level_window` keeps the level a relative 1e-9 inside the window in which every element
-    /// is within grade Q and one beyond grade Q-1 (tests/as_manufactured.rs compares the two
-    /// over seeds and grades). After a change to the gear's public fields, use `inspection()`.
+    /// The class `inspection().class(..)` gives, from the draw's inspection scaled by the level
+    /// instead of a second inspection at every build (docs/model.md §3.1 says why the two agree:
+    /// `level_window`'s margin is far wider than the rounding). After a change to the gear's
+    /// public fields, use `inspection()`.
     pub fn inspected_class(&self) -> Option<u32> {
         self.unit_inspection.scaled(self.level).class(&self.frame)
     }
