@@ -77,15 +77,17 @@ fn times_oscillator(p: &[[f64; 2]; 2], [a10, a11]: [f64; 2]) -> [[f64; 2]; 2] {
 const SERIES_TERMS: usize = 12;
 const QUADRATIC_TERMS: usize = 16;
 
-/// One mode's powers A^k of its oscillator matrix A = [[0, 1], [-omega^2, -2 zeta omega]],
-/// k < 16: what the power series need of the mode. They do not depend on the step, so a mode
-/// computes them once; by the series' own recurrence, so they are the same bits.
+/// What a mode's step coefficients need of it that does not depend on the step, so a mode
+/// computes it once: the powers A^k of its oscillator matrix A = [[0, 1], [-omega^2,
+/// -2 zeta omega]], k < 16, for the power series, and the closed forms' constants. Each by the
+/// expression the step would evaluate, so the same bits.
 #[derive(Clone, Copy, Debug)]
-pub struct OscillatorPowers {
+pub struct ModeConstants {
     powers: [[[f64; 2]; 2]; QUADRATIC_TERMS],
+    closed: ClosedFormConstants,
 }
 
-impl OscillatorPowers {
+impl ModeConstants {
     pub fn new(omega: f64, zeta: f64) -> Self {
         let a = [[0.0, 1.0], [-omega * omega, -2.0 * zeta * omega]];
         let mut p = [[1.0, 0.0], [0.0, 1.0]];
@@ -94,7 +96,38 @@ impl OscillatorPowers {
             *power = p;
             p = times_oscillator(&p, a[1]);
         }
-        OscillatorPowers { powers }
+        ModeConstants { powers, closed: ClosedFormConstants::new(omega, zeta) }
+    }
+}
+
+/// The closed forms' numbers of one mode that do not depend on the step: a split piece's
+/// coefficients take a square root and five divisions fewer per mode.
+#[derive(Clone, Copy, Debug)]
+struct ClosedFormConstants {
+    sigma: f64,
+    wd: f64,
+    /// sigma / wd
+    sigma_wd: f64,
+    w2: f64,
+    /// w2 omega
+    w3: f64,
+    /// 1 / w2
+    inv_w2: f64,
+    /// The particular solution a tau^2 + b tau + c of q'' + 2 sigma q' + w^2 q = tau^2.
+    qa: f64,
+    qb: f64,
+    qc: f64,
+}
+
+impl ClosedFormConstants {
+    fn new(omega: f64, zeta: f64) -> Self {
+        let sigma = zeta * omega;
+        let wd = omega * (1.0 - zeta * zeta).sqrt();
+        let w2 = omega * omega;
+        let qa = 1.0 / w2;
+        let qb = -4.0 * sigma * qa / w2;
+        let qc = -(2.0 * qa + 2.0 * sigma * qb) / w2;
+        ClosedFormConstants { sigma, wd, sigma_wd: sigma / wd, w2, w3: w2 * omega, inv_w2: 1.0 / w2, qa, qb, qc }
     }
 }
 
@@ -111,6 +144,16 @@ pub struct SeriesWeights {
 
 impl SeriesWeights {
     pub fn new(h: f64) -> Self {
+        Self::of(h, true)
+    }
+
+    /// `new` without the parabola's weights (zeros), for a step that does not take the parabola:
+    /// its sixteen divisions are a tenth of a split piece's coefficients. The others are `new`'s.
+    pub fn linear(h: f64) -> Self {
+        Self::of(h, false)
+    }
+
+    fn of(h: f64, quadratic: bool) -> Self {
         let mut w =
             SeriesWeights { hk: [0.0; SERIES_TERMS], c1: [0.0; SERIES_TERMS], c2: [0.0; SERIES_TERMS], quad: [0.0; QUADRATIC_TERMS] };
         let mut hk = 1.0; // h^k / k!
@@ -118,10 +161,12 @@ impl SeriesWeights {
             (w.hk[k], w.c1[k], w.c2[k]) = (hk, hk * h / (k + 1) as f64, hk * h / ((k + 1) * (k + 2)) as f64);
             hk *= h / (k + 1) as f64;
         }
-        let mut hk = h / 2.0; // h^(k+1) / (k+2)!
-        for k in 0..QUADRATIC_TERMS {
-            w.quad[k] = hk * (2.0 / (k + 3) as f64 - 1.0);
-            hk *= h / (k + 3) as f64;
+        if quadratic {
+            let mut hk = h / 2.0; // h^(k+1) / (k+2)!
+            for k in 0..QUADRATIC_TERMS {
+                w.quad[k] = hk * (2.0 / (k + 3) as f64 - 1.0);
+                hk *= h / (k + 3) as f64;
+            }
         }
         w
     }
@@ -147,13 +192,13 @@ impl StepCoefficients {
         }
     }
 
-    /// `new`, with the mode's powers and the step's series weights at hand (the same bits): a
-    /// step of many modes shares the weights, and a mode its powers over every step.
-    pub fn with_series(omega: f64, zeta: f64, h: f64, powers: &OscillatorPowers, weights: &SeriesWeights) -> Self {
+    /// `new`, with the mode's constants and the step's series weights at hand (the same bits): a
+    /// step of many modes shares the weights, and a mode its constants over every step.
+    pub fn with_series(omega: f64, zeta: f64, h: f64, mode: &ModeConstants, weights: &SeriesWeights) -> Self {
         if closed_form_holds(omega, zeta, h) {
-            Self::closed_form(omega, zeta, h)
+            Self::closed_form_from(omega, zeta, h, &mode.closed)
         } else {
-            Self::series_from(powers, weights)
+            Self::series_from(mode, weights)
         }
     }
 
@@ -161,10 +206,10 @@ impl StepCoefficients {
     /// Phi = sum A^k h^k/k!, and the force responses sum A^k h^(k+1)/(k+1)! (constant) and
     /// sum A^k h^(k+1)/(k+2)! (unit ramp). Twelve terms reach rounding for omega h < 0.01.
     pub fn series(omega: f64, zeta: f64, h: f64) -> Self {
-        Self::series_from(&OscillatorPowers::new(omega, zeta), &SeriesWeights::new(h))
+        Self::series_from(&ModeConstants::new(omega, zeta), &SeriesWeights::new(h))
     }
 
-    fn series_from(powers: &OscillatorPowers, w: &SeriesWeights) -> Self {
+    fn series_from(powers: &ModeConstants, w: &SeriesWeights) -> Self {
         let mut phi = [[0.0; 2]; 2];
         let (mut i1, mut i2) = ([0.0; 2], [0.0; 2]);
         for k in 0..SERIES_TERMS {
@@ -184,28 +229,26 @@ impl StepCoefficients {
     /// through an earlier force too (docs/model.md §7). Closed form where it is well conditioned
     /// (it cancels as (omega h)^-4), else the power series.
     pub fn quadratic(&self, omega: f64, zeta: f64, h: f64) -> [f64; 2] {
+        let mode = ModeConstants::new(omega, zeta);
         if quadratic_closed_form_holds(omega, zeta, h) {
-            self.quadratic_closed_form(omega, zeta, h)
+            self.quadratic_closed_form(h, &mode.closed)
         } else {
-            Self::quadratic_series(&OscillatorPowers::new(omega, zeta), &SeriesWeights::new(h))
+            Self::quadratic_series(&mode, &SeriesWeights::new(h))
         }
     }
 
-    /// `quadratic`, with the mode's powers and the step's series weights at hand (the same bits).
-    pub fn quadratic_with_series(&self, omega: f64, zeta: f64, h: f64, powers: &OscillatorPowers, weights: &SeriesWeights) -> [f64; 2] {
+    /// `quadratic`, with the mode's constants and the step's series weights at hand (the same bits).
+    pub fn quadratic_with_series(&self, omega: f64, zeta: f64, h: f64, mode: &ModeConstants, weights: &SeriesWeights) -> [f64; 2] {
         if quadratic_closed_form_holds(omega, zeta, h) {
-            self.quadratic_closed_form(omega, zeta, h)
+            self.quadratic_closed_form(h, &mode.closed)
         } else {
-            Self::quadratic_series(powers, weights)
+            Self::quadratic_series(mode, weights)
         }
     }
 
-    fn quadratic_closed_form(&self, omega: f64, zeta: f64, h: f64) -> [f64; 2] {
+    fn quadratic_closed_form(&self, h: f64, k: &ClosedFormConstants) -> [f64; 2] {
         // Particular solution of q'' + 2 sigma q' + w^2 q = tau^2: a tau^2 + b tau + c.
-        let (w2, sigma) = (omega * omega, zeta * omega);
-        let qa = 1.0 / w2;
-        let qb = -4.0 * sigma * qa / w2;
-        let qc = -(2.0 * qa + 2.0 * sigma * qb) / w2;
+        let (qa, qb, qc) = (k.qa, k.qb, k.qc);
         let q = qa * h * h + qb * h + qc - self.a[0][0] * qc - self.a[0][1] * qb;
         let v = 2.0 * qa * h + qb - self.a[1][0] * qc - self.a[1][1] * qb;
         // s (s - 1) = tau^2 / h^2 - tau / h, and b1 is the response to tau / h.
@@ -213,7 +256,7 @@ impl StepCoefficients {
     }
 
     /// The response to s^2 is sum A^k h^(k+1) 2 / (k+3)!, to s sum A^k h^(k+1) / (k+2)!.
-    fn quadratic_series(powers: &OscillatorPowers, w: &SeriesWeights) -> [f64; 2] {
+    fn quadratic_series(powers: &ModeConstants, w: &SeriesWeights) -> [f64; 2] {
         let mut r = [0.0; 2];
         for k in 0..QUADRATIC_TERMS {
             let c = w.quad[k];
@@ -226,21 +269,23 @@ impl StepCoefficients {
 
     /// Homogeneous solution plus the particular solution `A + B tau` of the ramp force.
     pub fn closed_form(omega: f64, zeta: f64, h: f64) -> Self {
-        let sigma = zeta * omega;
-        let wd = omega * (1.0 - zeta * zeta).sqrt();
+        Self::closed_form_from(omega, zeta, h, &ClosedFormConstants::new(omega, zeta))
+    }
+
+    fn closed_form_from(omega: f64, zeta: f64, h: f64, k: &ClosedFormConstants) -> Self {
+        let (sigma, wd, w2) = (k.sigma, k.wd, k.w2);
         let e = maths::exp(-sigma * h);
         let (s, c) = maths::sin_cos(wd * h);
-        let a00 = e * (c + sigma / wd * s);
+        let a00 = e * (c + k.sigma_wd * s);
         let a01 = e * s / wd;
         let a10 = -e * omega * omega / wd * s;
-        let a11 = e * (c - sigma / wd * s);
-        let w2 = omega * omega;
+        let a11 = e * (c - k.sigma_wd * s);
         // A = f0 (1/w^2 + g) - f1 g with g = 2 zeta / (w^3 h); B = (f1 - f0) / (w^2 h).
-        let g = 2.0 * zeta / (w2 * omega * h);
+        let g = 2.0 * zeta / (k.w3 * h);
         let bh = 1.0 / (w2 * h);
         StepCoefficients {
             a: [[a00, a01], [a10, a11]],
-            b0: [(1.0 - a00) * (1.0 / w2 + g) - (h - a01) * bh, -a10 * (1.0 / w2 + g) - (1.0 - a11) * bh],
+            b0: [(1.0 - a00) * (k.inv_w2 + g) - (h - a01) * bh, -a10 * (k.inv_w2 + g) - (1.0 - a11) * bh],
             b1: [-(1.0 - a00) * g + (h - a01) * bh, a10 * g + (1.0 - a11) * bh],
         }
     }

@@ -65,6 +65,8 @@ pub(super) struct Mesh {
     pub(super) corner: Option<Arc<CornerContact>>,
     /// Teeth of the pinion and the gear.
     teeth: (i64, i64),
+    /// The faulty gear tooth, or u32::MAX (no tooth) without a fault.
+    fault_tooth: u32,
     /// The line of action as a contact normal: fixed, so computed once rather than every step.
     nominal: Normal,
     /// Zone boundaries in travel space (s - s_start): corner reach before A, the path, corner
@@ -103,6 +105,7 @@ impl Mesh {
             thresholds: bounds.map(|b| b - pb * (b / pb).floor()),
             bounds,
             teeth: (teeth.0 as i64, teeth.1 as i64),
+            fault_tooth: fault.as_ref().map_or(u32::MAX, |f| f.tooth),
             geo,
             stiffness,
             profiles,
@@ -155,6 +158,7 @@ impl Mesh {
         pos.present = [true, false, false, false];
         pos.fault_angle = alpha;
         pos.fault_error = 0.0;
+        let (pb, b) = (geo.base_pitch, &self.bounds);
         for slot in 0..MAX_PAIRS {
             let m = slot as i64 - 1;
             // Older pairs hold the previous teeth of both gears.
@@ -163,10 +167,11 @@ impl Mesh {
                 k = if k == 0 { zg - 1 } else { k - 1 };
             }
             // Membership is decided in travel space, the same arithmetic as the event thresholds.
-            let x = travel + m as f64 * geo.base_pitch;
+            let x = travel + m as f64 * pb;
             let zone = self.zone(x);
             if zone == Zone::Outside {
-                if x > self.bounds[3] {
+                // x grows with the slot: past the last bound no later slot is inside.
+                if x > b[3] {
                     break;
                 }
                 pos.pairs[slot] = EMPTY;
@@ -179,49 +184,40 @@ impl Mesh {
             let (u_p, u_g) = geo.normalised_roll(s);
             // Outside the path the corner sits at the profile's end: the tables clamp u to [0, 1].
             let profile_error = self.profiles.pair_error(j, u_p, k, u_g);
-            let faulty_tooth = self.fault.as_ref().is_some_and(|f| k as u32 == f.tooth);
-            let pair = match zone {
-                Zone::Path => {
-                    let mut pair = Pair {
-                        kind: PairKind::Path,
-                        dir: NOMINAL as u8,
-                        stiffness: self.stiffness.pair.eval(s),
-                        profile_error,
-                        offset: 0.0,
-                    };
-                    if let Some(f) = self.fault.as_ref().filter(|f| faulty_tooth && s >= f.active.0 && s <= f.active.1) {
-                        let mut ferr = f.displacement_error.eval(s);
-                        // Interpolating next to an unreachable grid point: treat as unreachable.
-                        if ferr < -0.5 {
-                            ferr = NO_CONTACT;
-                        }
-                        let psi = f.contact_angle.eval(s);
-                        pos.normals[FAULT] = Normal::from_angle(psi, geo.pinion.base, f.gear_arm.eval(s));
-                        pos.present[FAULT] = true;
-                        pos.fault_angle = psi;
-                        pos.fault_error = ferr;
-                        pair.dir = FAULT as u8;
-                        pair.offset = ferr;
+            let faulty_tooth = k as u32 == self.fault_tooth;
+            let slot_pair = &mut pos.pairs[slot];
+            if zone == Zone::Path {
+                *slot_pair =
+                    Pair { kind: PairKind::Path, dir: NOMINAL as u8, stiffness: self.stiffness.pair.eval(s), profile_error, offset: 0.0 };
+                if let Some(f) = self.fault.as_ref().filter(|f| faulty_tooth && s >= f.active.0 && s <= f.active.1) {
+                    let mut ferr = f.displacement_error.eval(s);
+                    // Interpolating next to an unreachable grid point: treat as unreachable.
+                    if ferr < -0.5 {
+                        ferr = NO_CONTACT;
                     }
-                    pair
+                    let psi = f.contact_angle.eval(s);
+                    pos.normals[FAULT] = Normal::from_angle(psi, geo.pinion.base, f.gear_arm.eval(s));
+                    pos.present[FAULT] = true;
+                    pos.fault_angle = psi;
+                    pos.fault_error = ferr;
+                    slot_pair.dir = FAULT as u8;
+                    slot_pair.offset = ferr;
                 }
-                Zone::Approach | Zone::Recess => {
-                    let corner = self.corner.as_ref().expect("corner zones exist only with corner contact");
-                    let (side, dir, kind) = if zone == Zone::Approach {
-                        (&corner.approach, APPROACH, PairKind::ApproachCorner)
-                    } else {
-                        (&corner.recess, RECESS, PairKind::RecessCorner)
-                    };
-                    let v = side.table.eval(s);
-                    pos.normals[dir] = Normal { sin: v[SIN], cos: v[COS], pinion_arm: v[PINION_ARM], gear_arm: v[GEAR_ARM] };
-                    pos.present[dir] = true;
-                    let blocked = faulty_tooth && side.blocked_for_fault(s);
-                    let offset = if blocked { NO_CONTACT } else { -v[GAP] };
-                    Pair { kind, dir: dir as u8, stiffness: side.stiffness, profile_error, offset }
-                }
-                Zone::Outside => unreachable!(),
-            };
-            pos.pairs[slot] = pair;
+            } else {
+                // A corner reach, before the path (approach) or after it (recess).
+                let corner = self.corner.as_ref().expect("corner zones exist only with corner contact");
+                let (side, dir, kind) = if zone == Zone::Approach {
+                    (&corner.approach, APPROACH, PairKind::ApproachCorner)
+                } else {
+                    (&corner.recess, RECESS, PairKind::RecessCorner)
+                };
+                let v = side.table.eval(s);
+                pos.normals[dir] = Normal { sin: v[SIN], cos: v[COS], pinion_arm: v[PINION_ARM], gear_arm: v[GEAR_ARM] };
+                pos.present[dir] = true;
+                let blocked = faulty_tooth && side.blocked_for_fault(s);
+                let offset = if blocked { NO_CONTACT } else { -v[GAP] };
+                *slot_pair = Pair { kind, dir: dir as u8, stiffness: side.stiffness, profile_error, offset };
+            }
         }
     }
 

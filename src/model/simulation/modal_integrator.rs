@@ -3,14 +3,14 @@
 //! step length, and the physical DOFs and accelerations read back from the modal state.
 //!
 //! Per-mode data sit in fixed arrays of NDOF entries, of which the first `na` (the active modes)
-//! are used: no heap in a step, no bounds the compiler cannot see (the modes' matrix powers are
+//! are used: no heap in a step, no bounds the compiler cannot see (the modes' step constants are
 //! allocated once, at the build).
 
 use crate::maths;
 use crate::model::contact_normal::Normal;
 use crate::model::dofs::{BRAKE_ROT, GEAR_ROT, GEAR_X, GEAR_Y, NDOF, PINION_ROT, PINION_X, PINION_Y};
 use crate::model::mesh_force::{MAX_DIRS, NOMINAL};
-use crate::model::modal_step::{OscillatorPowers, SeriesWeights, StepCoefficients};
+use crate::model::modal_step::{ModeConstants, SeriesWeights, StepCoefficients};
 use crate::model::system::System;
 
 /// Coefficients of a step of length h for every active mode, one array per coefficient (so that
@@ -102,8 +102,9 @@ pub(super) struct ModalIntegrator {
     pub(super) b_speed: [f64; NDOF],
     /// Row a: active mode a's shape over the DOFs (zero rows past the active modes).
     shapes: [[f64; NDOF]; NDOF],
-    /// Each active mode's powers of its oscillator matrix, for the power series of short steps.
-    powers: Vec<OscillatorPowers>,
+    /// Each active mode's constants for its step coefficients (powers of its oscillator matrix
+    /// for the power series of short steps, the closed forms' constants).
+    constants: Vec<ModeConstants>,
     zeta: f64,
 }
 
@@ -132,7 +133,7 @@ impl ModalIntegrator {
             }),
             shapes: std::array::from_fn(|a| if a < modes.len() { std::array::from_fn(|d| phi[(d, modes[a])]) } else { [0.0; NDOF] }),
             zeta: system.damping_ratio,
-            powers: modes.iter().map(|&i| OscillatorPowers::new(system.omega[i], system.damping_ratio)).collect(),
+            constants: modes.iter().map(|&i| ModeConstants::new(system.omega[i], system.damping_ratio)).collect(),
         }
     }
 
@@ -209,16 +210,17 @@ impl ModalIntegrator {
         out.a00_quad = 0.0;
         let mut a00 = [0.0; NDOF];
         let mut a00_quad = [0.0; NDOF];
-        // The step's weights in the power series, shared by the modes that take it.
-        let weights = SeriesWeights::new(h);
-        for (a, powers) in self.powers.iter().enumerate().take(na) {
+        // The step's weights in the power series, shared by the modes that take it (the
+        // parabola's only where it is filled).
+        let weights = if quadratic { SeriesWeights::new(h) } else { SeriesWeights::linear(h) };
+        for (a, mode) in self.constants.iter().enumerate().take(na) {
             let (w, b) = (self.omega[a], self.b_nom[a]);
-            let c = StepCoefficients::with_series(w, zeta, h, powers, &weights);
+            let c = StepCoefficients::with_series(w, zeta, h, mode, &weights);
             [[out.aqq[a], out.aqv[a]], [out.avq[a], out.avv[a]]] = c.a;
             [out.bq0[a], out.bv0[a]] = c.b0;
             [out.bq1[a], out.bv1[a]] = c.b1;
             a00[a] = c.b1[0] * b * b;
-            [out.quad_q[a], out.quad_v[a]] = if quadratic { c.quadratic_with_series(w, zeta, h, powers, &weights) } else { [0.0; 2] };
+            [out.quad_q[a], out.quad_v[a]] = if quadratic { c.quadratic_with_series(w, zeta, h, mode, &weights) } else { [0.0; 2] };
             a00_quad[a] = out.quad_q[a] * b * b;
         }
         // Summed as iterators sum, in mode order.

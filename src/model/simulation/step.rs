@@ -225,10 +225,17 @@ impl Simulation {
         // correction through that step's start too. With rho the last step's length over h, the
         // parabola through f(-rho h), f(0), f(h) adds c s (s - 1) to the line, where
         // c = (f(-rho h) - f(0) + rho (f(h) - f(0))) / (rho (1 + rho)).
-        let rho = from.history_step / h;
+        // Most steps follow one of the same length: rho = 1, whose weights are exact constants
+        // (the same bits as the divisions give, without their latency).
+        let rho = if from.history_step == h { 1.0 } else { from.history_step / h };
         let uses_parabola = cache.has_quad && usable_history(rho);
-        let (k_prev, k_start, k_end) =
-            if uses_parabola { (1.0 / (rho * (1.0 + rho)), 1.0 / rho, 1.0 / (1.0 + rho)) } else { (0.0, 0.0, 0.0) };
+        let (k_prev, k_start, k_end) = if !uses_parabola {
+            (0.0, 0.0, 0.0)
+        } else if rho == 1.0 {
+            (0.5, 1.0, 0.5)
+        } else {
+            (1.0 / (rho * (1.0 + rho)), 1.0 / rho, 1.0 / (1.0 + rho))
+        };
         st.mesh_modal_prev = from.mesh_modal;
         st.history_step = h;
         // Free response: the step with the end-of-step mesh departure force left at zero.
