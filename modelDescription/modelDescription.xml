@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ddae6736-efb6-346c-d0d8-dcdafd90ba97}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.5.0" generationTool="GearDyn 0.5.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ad0ca66d-87e3-f025-dadb-8685c6a76b80}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.6.0" generationTool="GearDyn 0.6.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -288,245 +288,248 @@
       <Integer min="2" max="3" start="3"/>
     </ScalarVariable>
     <!-- 52 -->
+    <ScalarVariable name="solver.event_tolerance" valueReference="87" description="the rest of a step split at an event is not split again at a contact event within this fraction of its start (0: every event split, the method up to 0.5.0)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="0.5" start="0.05"/>
+    </ScalarVariable>
+    <!-- 53 -->
     <ScalarVariable name="sa.settle_time" valueReference="90" description="settling time before the online synchronous average starts" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="10000.0" start="0.3"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 54 -->
     <ScalarVariable name="sa.points_per_revolution" valueReference="91" description="points per gear revolution of the online synchronous average" causality="parameter" variability="fixed" initial="exact">
       <Integer min="16" max="65536" start="1024"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 55 -->
     <ScalarVariable name="sensor.sample_rate" valueReference="92" description="sensor sample rate; each sample is the mean acceleration over its period (0: the point value at every solver step, as up to 0.3.0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" min="0.0" max="10000000.0" start="25000.0"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 56 -->
     <ScalarVariable name="contact_ratio" valueReference="100" description="contact ratio eps = L / p_b" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 57 -->
     <ScalarVariable name="mesh.mean_stiffness" valueReference="101" description="mean mesh stiffness over a base pitch" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 58 -->
     <ScalarVariable name="mesh.frequency" valueReference="102" description="mesh frequency at the start motor speed" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="Hz"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 59 -->
     <ScalarVariable name="pinion.f_Ha" valueReference="103" description="nominal profile slope deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 60 -->
     <ScalarVariable name="pinion.f_f" valueReference="104" description="nominal profile form deviation of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 61 -->
     <ScalarVariable name="pinion.Err" valueReference="105" description="nominal irregularity (standard deviation) of the pinion grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 62 -->
     <ScalarVariable name="gear.f_Ha" valueReference="106" description="nominal profile slope deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 63 -->
     <ScalarVariable name="gear.f_f" valueReference="107" description="nominal profile form deviation of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 64 -->
     <ScalarVariable name="gear.Err" valueReference="108" description="nominal irregularity (standard deviation) of the gear grade" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 65 -->
     <ScalarVariable name="pinion.inspected_grade" valueReference="109" description="ISO 1328-1:2013 class the pinion's inspection gives (13: beyond class 12; docs/model.md §3.1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 66 -->
     <ScalarVariable name="gear.inspected_grade" valueReference="110" description="ISO 1328-1:2013 class the gear's inspection gives (13: beyond class 12; docs/model.md §3.1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 67 -->
     <ScalarVariable name="mesh.kinematic_error" valueReference="111" description="pair's unloaded transmission error at the mesh's scale (standard deviation over the hunting cycle; docs/model.md §3.1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 68 -->
     <ScalarVariable name="mesh.static_deflection" valueReference="112" description="static mesh deflection at the start brake torque: load / mean mesh stiffness" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 69 -->
     <ScalarVariable name="pinion.bearing_force_x" valueReference="200" description="spring force the pinion bearing takes, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 70 -->
     <ScalarVariable name="pinion.bearing_force_y" valueReference="201" description="spring force the pinion bearing takes, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 71 -->
     <ScalarVariable name="pinion.bearing_force_z" valueReference="202" description="spring force the pinion bearing takes, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 72 -->
     <ScalarVariable name="gear.bearing_force_x" valueReference="203" description="spring force the gear bearing takes, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 73 -->
     <ScalarVariable name="gear.bearing_force_y" valueReference="204" description="spring force the gear bearing takes, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 74 -->
     <ScalarVariable name="gear.bearing_force_z" valueReference="205" description="spring force the gear bearing takes, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 75 -->
     <ScalarVariable name="pinion.acceleration_x" valueReference="206" description="pinion acceleration, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 76 -->
     <ScalarVariable name="pinion.acceleration_y" valueReference="207" description="pinion acceleration, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 77 -->
     <ScalarVariable name="pinion.acceleration_z" valueReference="208" description="pinion acceleration, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 77 -->
+    <!-- 78 -->
     <ScalarVariable name="gear.acceleration_x" valueReference="209" description="gear acceleration, x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 78 -->
+    <!-- 79 -->
     <ScalarVariable name="gear.acceleration_y" valueReference="210" description="gear acceleration, y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 79 -->
+    <!-- 80 -->
     <ScalarVariable name="gear.acceleration_z" valueReference="211" description="gear acceleration, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 80 -->
+    <!-- 81 -->
     <ScalarVariable name="vibration.acceleration_x" valueReference="212" description="sum of both gears' accelerations, x (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 81 -->
+    <!-- 82 -->
     <ScalarVariable name="vibration.acceleration_y" valueReference="213" description="sum of both gears' accelerations, y (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 82 -->
+    <!-- 83 -->
     <ScalarVariable name="vibration.acceleration_z" valueReference="214" description="sum of both gears' accelerations, z (the sensor)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 83 -->
+    <!-- 84 -->
     <ScalarVariable name="mesh.contact_angle" valueReference="215" description="angle of the resultant mesh force to the pitch-circle tangent" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 84 -->
+    <!-- 85 -->
     <ScalarVariable name="mesh.force" valueReference="216" description="sum of the pair forces (drive flank positive)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 85 -->
+    <!-- 86 -->
     <ScalarVariable name="mesh.stiffness" valueReference="217" description="stiffness of the pairs in contact now" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- 86 -->
+    <!-- 87 -->
     <ScalarVariable name="mesh.transmission_error" valueReference="218" description="dynamic transmission error r_bp phi_p - r_bg phi_g" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 87 -->
+    <!-- 88 -->
     <ScalarVariable name="mesh.pairs_in_contact" valueReference="219" description="number of tooth pairs touching" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 88 -->
+    <!-- 89 -->
     <ScalarVariable name="mesh.in_contact" valueReference="220" description="any tooth pair touching" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- 89 -->
+    <!-- 90 -->
     <ScalarVariable name="fault.displacement_error" valueReference="221" description="displacement error of the faulty pair now (0 out of mesh)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- 90 -->
+    <!-- 91 -->
     <ScalarVariable name="fault.contact_angle" valueReference="228" description="geometric contact angle of the faulty pair (alpha out of mesh or healthy)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 91 -->
+    <!-- 92 -->
     <ScalarVariable name="pinion.angle" valueReference="222" description="accumulated pinion angle" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 92 -->
+    <!-- 93 -->
     <ScalarVariable name="pinion.speed" valueReference="223" description="pinion speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 93 -->
+    <!-- 94 -->
     <ScalarVariable name="gear.angle" valueReference="224" description="accumulated gear angle" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 94 -->
+    <!-- 95 -->
     <ScalarVariable name="gear.speed" valueReference="225" description="gear speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 95 -->
+    <!-- 96 -->
     <ScalarVariable name="brake.speed" valueReference="226" description="brake speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 96 -->
+    <!-- 97 -->
     <ScalarVariable name="motor.torque" valueReference="227" description="torque the motor delivers to the input shaft" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 97 -->
+    <!-- 98 -->
     <ScalarVariable name="damping.power" valueReference="229" description="power dissipated by the modal damping" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 98 -->
+    <!-- 99 -->
     <ScalarVariable name="sa.revolutions" valueReference="230" description="whole gear revolutions in the online synchronous average" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- 99 -->
+    <!-- 100 -->
     <ScalarVariable name="sa.rms" valueReference="231" description="RMS of the synchronous average of vibration.acceleration_y (gear revolution)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 100 -->
+    <!-- 101 -->
     <ScalarVariable name="sa.kurtosis" valueReference="232" description="kurtosis of the synchronous average" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 101 -->
+    <!-- 102 -->
     <ScalarVariable name="sa.crest_factor" valueReference="233" description="crest factor of the synchronous average" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 102 -->
+    <!-- 103 -->
     <ScalarVariable name="sa.fm0" valueReference="234" description="FM0: peak-to-peak over the sum of mesh-harmonic amplitudes" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 103 -->
+    <!-- 104 -->
     <ScalarVariable name="sa.fm4" valueReference="235" description="FM4: kurtosis of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 104 -->
+    <!-- 105 -->
     <ScalarVariable name="sa.m6a" valueReference="236" description="M6A: sixth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 105 -->
+    <!-- 106 -->
     <ScalarVariable name="sa.m8a" valueReference="237" description="M8A: eighth normalised moment of the difference signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 106 -->
+    <!-- 107 -->
     <ScalarVariable name="sa.energy_ratio" valueReference="238" description="energy ratio: RMS of the difference over RMS of the regular signal" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 107 -->
+    <!-- 108 -->
     <ScalarVariable name="sa.contact_fraction" valueReference="239" description="fraction of the averaging window with the drive flank in contact (1: never separates)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- 108 -->
+    <!-- 109 -->
     <ScalarVariable name="sensor.time" valueReference="240" description="end of the latest sensor sample's period (0 before the first)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 109 -->
+    <!-- 110 -->
     <ScalarVariable name="sensor.angle" valueReference="241" description="gear angle of the latest sensor sample: the middle of its period" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 110 -->
+    <!-- 111 -->
     <ScalarVariable name="sensor.acceleration" valueReference="242" description="latest sensor sample: vibration.acceleration_y averaged over its sample period (what the SA averages)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="68"/>
       <Unknown index="69"/>
       <Unknown index="70"/>
       <Unknown index="71"/>
@@ -569,9 +572,9 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
+      <Unknown index="111"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="57"/>
       <Unknown index="58"/>
@@ -627,6 +630,7 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
+      <Unknown index="111"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -59,8 +59,8 @@ fn the_arrays_are_vectors_of_their_scalar_rows_and_one_sized_by_a_structural_par
     assert_eq!(arrays[variables::SA_WAVEFORM].name, "sa.waveform");
     let structural: Vec<&str> = (0..t.vars().len()).filter(|&i| t.is_structural(i)).map(|i| t.vars()[i].name).collect();
     assert_eq!(structural, [variables::SA_POINTS.0]);
-    // FMI 2.0's description keeps the GUID of the scalars alone: the one of 0.5.0's interface,
-    // which the checked-in 2.0 description carries (checked above against the table).
+    // FMI 2.0's description keeps the GUID of the scalars alone, so FMI 3.0's arrays leave it
+    // as it was; the checked-in 2.0 description carries it (checked above against the table).
     let xml = fmu::model_description();
     assert!(xml.contains(&format!(r#"guid="{}""#, interface_guid(GearDynFmu::info(), t.vars()))));
     assert!(!xml.contains("sa.waveform"));

@@ -298,6 +298,14 @@ pub fn parameters() -> Vec<Param> {
             |p| p.solver_order,
             u32
         ),
+        real!(
+            "solver.event_tolerance",
+            87,
+            None,
+            None,
+            "the rest of a step split at an event is not split again at a contact event within this fraction of its start (0: every event split, the method up to 0.5.0)",
+            |p| p.solver_event_tolerance
+        ),
     ]
 }
 

@@ -166,11 +166,19 @@ pub struct Parameters {
     /// (the default), or 2, the force linear over each step (the only method up to 0.1.0, kept
     /// so that its results can be reproduced). docs/model.md §7.
     pub solver_order: u32,
+    /// The rest of a step already split at an event is not split again at a contact event
+    /// within this fraction of its start: the event counts as located (docs/model.md §7). 0
+    /// splits at every event found, up to four times a step, the method up to 0.5.0.
+    pub solver_event_tolerance: f64,
 }
 
 /// Default internal step (docs/model.md §7): at order 3 the largest step tried that meets both
 /// convergence criteria (the ensembles over seeds, and 0.5 % for a smooth run; tests/integration.rs).
 pub const DEFAULT_SOLVER_STEP: f64 = 8e-6;
+
+/// Default `solver_event_tolerance` (docs/model.md §7, docs/model-choices.md §7): a contact event
+/// re-found within 5 % of a split step's rest is not split again.
+pub const DEFAULT_EVENT_TOLERANCE: f64 = 0.05;
 
 /// Solid disc of the tip radius with the given polar inertia (docs/model.md §6 [choice]).
 pub fn disc_mass(polar_inertia: f64, tip_radius: f64) -> f64 {
@@ -225,6 +233,7 @@ impl Parameters {
             seed: 0,
             solver_step: DEFAULT_SOLVER_STEP,
             solver_order: 3,
+            solver_event_tolerance: DEFAULT_EVENT_TOLERANCE,
         }
     }
 
@@ -368,6 +377,7 @@ pub fn range(name: &str) -> Option<Range> {
         "fault.depth_ratio" => r(0.01, 0.99),
         "solver.step" => r(1e-9, 1e-3),
         "solver.order" => r(2.0, 3.0),
+        "solver.event_tolerance" => r(0.0, 0.5),
         _ => None,
     }
 }
@@ -444,5 +454,6 @@ pub fn check_ranges(p: &Parameters) -> Result<(), ParameterError> {
     check("fault.tooth", p.fault_tooth as f64)?;
     check("solver.step", p.solver_step)?;
     check("solver.order", p.solver_order as f64)?;
+    check("solver.event_tolerance", p.solver_event_tolerance)?;
     Ok(())
 }

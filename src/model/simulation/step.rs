@@ -142,7 +142,16 @@ impl Simulation {
 
     pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32) {
         if depth < MAX_SPLITS {
-            if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos) {
+            // In the rest of a split step, a contact event near its start is mostly the event
+            // just split at, found again: linear interpolation had put the split a little before
+            // it. That is the error of a split a little after it, which is never refined, so it
+            // counts as located (solver.event_tolerance; docs/model.md §7). Zone changes are
+            // exact and always split.
+            let tolerance = self.params.solver_event_tolerance;
+            let event = self
+                .first_event(&self.state, &self.pos, &next.state, &next.pos)
+                .filter(|&(theta, kinematic)| depth == 0 || kinematic.is_some() || theta >= tolerance);
+            if let Some((theta, kinematic)) = event {
                 // The parabola's term only where substep will use it: most first pieces follow
                 // another event or are too short for their history.
                 let first_h = theta * h;
