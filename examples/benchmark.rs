@@ -45,6 +45,8 @@ fn main() {
     let mut previous = p.clone();
     previous.solver_step = 2.5e-6;
     previous.solver_order = 2;
+    // Every event found split, as 0.1.0 did (0.6.0's default leaves a re-found one unsplit).
+    previous.solver_event_tolerance = 0.0;
     let (sim_time, repeats) = (1.0, 5);
     // A study's first build of its gears fills the cache; each next seed takes the
     // seed-independent tables from it (as the FMU does for its process).

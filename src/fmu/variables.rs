@@ -303,7 +303,7 @@ pub fn parameters() -> Vec<Param> {
             87,
             None,
             None,
-            "the rest of a step split at an event is not split again at a contact event within this fraction of its start (0: every event split, the method up to 0.5.0)",
+            "the rest of a step just split at a contact event is not split again at a contact event closer to its start than this fraction of its length (0: every event found is split, up to four a step, the method up to 0.5.0)",
             |p| p.solver_event_tolerance
         ),
     ]

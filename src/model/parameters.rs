@@ -166,9 +166,10 @@ pub struct Parameters {
     /// (the default), or 2, the force linear over each step (the only method up to 0.1.0, kept
     /// so that its results can be reproduced). docs/model.md §7.
     pub solver_order: u32,
-    /// The rest of a step already split at an event is not split again at a contact event
-    /// within this fraction of its start: the event counts as located (docs/model.md §7). 0
-    /// splits at every event found, up to four times a step, the method up to 0.5.0.
+    /// The rest of a step just split at a contact event is not split again at a contact event
+    /// closer to its start than this fraction of its length: the event counts as located
+    /// (docs/model.md §7). 0 splits at every event found, up to four times a step, the method
+    /// up to 0.5.0.
     pub solver_event_tolerance: f64,
 }
 

@@ -252,7 +252,10 @@ def run_sequence(fmu_dir, md, reals, seq, progress):
                 kind = call[1]
                 if kind == "mutated":
                     # A double (-1e270 unless the call names another) at an offset: a crafted
-                    # state, refused or harmless, never a hang or a non-finite output.
+                    # state, refused or harmless, never a hang or a non-finite output. A
+                    # negative offset counts back from the end, before the last 8 bytes (Python's
+                    # %): the model's snapshot is the state's tail, so a new parameter, one more
+                    # value ahead of it, does not move it.
                     at = (call[2] if len(call) > 2 else 0) % max(1, len(data) - 8)
                     value = call[3] if len(call) > 3 else -1e270
                     blob = data[:at] + struct.pack("<d", value) + data[at + 8:]

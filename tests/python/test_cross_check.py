@@ -120,10 +120,11 @@ def test_references_equal_the_committed_ones_byte_for_byte(tree, case):
 @pytest.mark.parametrize("case", CASES)
 @pytest.mark.parametrize("release", sorted(xc.LEGACY))
 def test_earlier_releases_references_are_reproduced_with_their_solver_settings(tree, case, release, tmp_path):
-    # 0.1.0 stepped at second order with 2.5 us: solver.order = 2 and that step give its
-    # references back, so a regression suite pinned to it keeps passing. Up to 0.4.0 byte for
-    # byte; 0.5.0's own maths (src/maths.rs) moved the last bits, so now to LEGACY_TOLERANCE.
-    # 0.5.0's own, with every event split (solver.event_tolerance = 0), byte for byte.
+    # 0.1.0 stepped at second order with 2.5 us: its settings (xc.LEGACY: that step and order,
+    # the paper's profile model, the point-value average, every event split) give its references
+    # back, so a regression suite pinned to it keeps passing. Up to 0.4.0 byte for byte; 0.5.0's
+    # own maths (src/maths.rs) moved the last bits, so now to LEGACY_TOLERANCE. 0.5.0's own, with
+    # every event split (solver.event_tolerance = 0), byte for byte.
     fresh = xc.legacy_reference(case, release, tmp_path)
     committed = xc.REFERENCE_DIR / release / f"{case}_ref.csv"
     share, name = xc.largest_deviation(committed, fresh)
@@ -133,9 +134,13 @@ def test_earlier_releases_references_are_reproduced_with_their_solver_settings(t
         assert filecmp.cmp(fresh, committed, shallow=False), f"{case}: 0.5.0's reference is no longer reproduced byte for byte"
     # And the current default is another trajectory: the settings are what reproduces them. The
     # linear law has no contact events, so where a release's one setting is to split every
-    # event found (0.4.0, 0.5.0), its linear case is the default's.
-    if not (xc.LEGACY[release] == xc.EVERY_EVENT and "Linear" in case):
-        assert xc.largest_deviation(committed, case_dir(tree[0], case) / f"{case}_ref.csv")[0] > 1e3 * xc.LEGACY_TOLERANCE
+    # event found (0.4.0, 0.5.0), its linear case is the default's, as that release's maths
+    # left it.
+    default = xc.largest_deviation(committed, case_dir(tree[0], case) / f"{case}_ref.csv")[0]
+    if xc.LEGACY[release] == xc.EVERY_EVENT and "Linear" in case:
+        assert default < xc.LEGACY_TOLERANCE, f"{case}: the default no longer gives {release}'s linear case ({default:.2e})"
+    else:
+        assert default > 1e3 * xc.LEGACY_TOLERANCE
 
 
 def test_the_guards_bite(tmp_path):

@@ -21,9 +21,8 @@ VARIANTS = [("linear", "paper"), ("unilateral", "paper"), ("unilateral", "as_man
 
 # Measured with 0.4.0 under the unilateral law (6 seeds; 12 for the grade comparison), with the
 # command `.venv/bin/python -m pytest tests/python/test_trends.py -k unilateral --runxfail`;
-# 0.6.0 gives the same figures to their digits. One trend turned with 0.6.0 (CHANGELOG): set A's
-# median kurtosis as manufactured, H, F3, F5 = 4.54, 5.35, 5.35, now rises to F5 by 0.003
-# (0.5.0: 4.54, 5.37, 5.32), so its strict xfail is gone.
+# 0.6.0 gives the same figures to their digits but set A's kurtosis as manufactured, measured
+# with 0.6.0.
 DEFAULT_FAILS = {
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-paper-A-kurtosis]":
         "set A median kurtosis H, F3, F5 = 4.35, 4.44, 4.33: the DIN 10 pair rattles at 10 N m and corner "
@@ -34,6 +33,8 @@ DEFAULT_FAILS = {
         "detectable by kurtosis (6 seeds): set A none up to F5, set B from F2; the experiment saw F3 and F1",
     # Gears as manufactured (the default): the pitch deviations give some healthy pairs a
     # once-per-revolution impulse of their own, and some pairs mask the fault at every size.
+    "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-A-kurtosis]":
+        "set A median kurtosis H, F3, F5 = 4.57, 5.38, 5.36: F3 rises, F5 no further (contact fraction 0.35-0.62: the pair rattles)",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-A-rms]":
         "set A median RMS H, F3, F5 = 650, 693, 688 m/s2: F3 rises, F5 no further",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-B-kurtosis]":

@@ -82,9 +82,11 @@ impl ContactSolve {
         Solution { y, p, eval: ev }
     }
 
-    /// The earliest fraction of a step, below `before`, at which a pair present at both ends
-    /// changes its piece of the law (the law names the compression whose sign change moved it;
-    /// linear interpolation of it over the step). `shift` is the step's change of mesh index.
+    /// The earliest fraction of a step, from `after` on and below `before`, at which a pair
+    /// present at both ends changes its piece of the law (the law names the compression whose
+    /// sign change moved it; linear interpolation of it over the step). `shift` is the step's
+    /// change of mesh index.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn first_contact_change(
         &self,
         shift: i64,
@@ -92,6 +94,7 @@ impl ContactSolve {
         a: &Solution,
         p1: &MeshPosition,
         b: &Solution,
+        after: f64,
         before: f64,
     ) -> Option<f64> {
         const EDGE: f64 = 1e-9;
@@ -115,7 +118,7 @@ impl ContactSolve {
             let c1 = self.law.switching_compression(&p1.pairs[j], &b.y, from, to);
             if let (Some(c0), Some(c1)) = (c0, c1) {
                 let theta = c0 / (c0 - c1);
-                if c0 != c1 && theta > EDGE && theta < 1.0 - EDGE && theta < first {
+                if c0 != c1 && theta > EDGE && theta >= after && theta < 1.0 - EDGE && theta < first {
                     first = theta;
                     found = Some(theta);
                 }

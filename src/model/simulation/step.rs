@@ -137,21 +137,21 @@ impl Simulation {
     pub(super) fn step(&mut self, h: f64) {
         let mut next = self.next.take().expect("step buffer");
         self.substep(&self.state, h, self.cache.as_deref().expect("coefficients set"), &mut next);
-        self.finish_piece(next, h, 0);
+        self.finish_piece(next, h, 0, false);
     }
 
-    pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32) {
+    /// `after_contact`: this piece is the rest of a step just split at a contact event.
+    pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32, after_contact: bool) {
         if depth < MAX_SPLITS {
-            // In the rest of a split step, a contact event near its start is mostly the event
-            // just split at, found again: linear interpolation had put the split a little before
-            // it. That is the error of a split a little after it, which is never refined, so it
-            // counts as located (solver.event_tolerance; docs/model.md §7). Zone changes are
-            // exact and always split.
-            let tolerance = self.params.solver_event_tolerance;
-            let event = self
-                .first_event(&self.state, &self.pos, &next.state, &next.pos)
-                .filter(|&(theta, kinematic)| depth == 0 || kinematic.is_some() || theta >= tolerance);
-            if let Some((theta, kinematic)) = event {
+            // In the rest of a step split at a contact event, a contact change near its start is
+            // mostly that event found again: linear interpolation had put the split a little
+            // before it. That is the error of a split a little after it, which is never refined,
+            // so it counts as located (solver.event_tolerance; docs/model.md §7). Later contact
+            // changes and zone changes are still split at. The next step's parabola may run
+            // through this piece and the kink near its start: dropping it costs more
+            // (docs/model-choices.md §7).
+            let after = if after_contact { self.params.solver_event_tolerance } else { 0.0 };
+            if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos, after) {
                 // The parabola's term only where substep will use it: most first pieces follow
                 // another event or are too short for their history.
                 let first_h = theta * h;
@@ -178,7 +178,7 @@ impl Simulation {
                 self.modal.fill_coefficients(rest_h, false, &mut piece);
                 self.substep(&self.state, rest_h, &piece, &mut next);
                 self.piece = Some(piece);
-                self.finish_piece(next, rest_h, depth + 1);
+                self.finish_piece(next, rest_h, depth + 1, kinematic.is_none());
                 return;
             }
         }
