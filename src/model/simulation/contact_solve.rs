@@ -82,10 +82,11 @@ impl ContactSolve {
         Solution { y, p, eval: ev }
     }
 
-    /// The earliest fraction of a step, from `after` on and below `before`, at which a pair
-    /// present at both ends changes its piece of the law (the law names the compression whose
-    /// sign change moved it; linear interpolation of it over the step). `shift` is the step's
-    /// change of mesh index.
+    /// The earliest fraction of a step below `before` at which a pair present at both ends
+    /// changes its piece of the law (the law names the compression whose sign change moved it;
+    /// linear interpolation of it over the step), and the pair's slot at the start. `again`,
+    /// (slot at the start, fraction): that pair's changes count only from the fraction on.
+    /// `shift` is the step's change of mesh index.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn first_contact_change(
         &self,
@@ -94,9 +95,9 @@ impl ContactSolve {
         a: &Solution,
         p1: &MeshPosition,
         b: &Solution,
-        after: f64,
+        again: Option<(usize, f64)>,
         before: f64,
-    ) -> Option<f64> {
+    ) -> Option<(f64, usize)> {
         const EDGE: f64 = 1e-9;
         let unchanged = (0..MAX_PAIRS).all(|i| {
             let j = i as i64 + shift;
@@ -118,12 +119,58 @@ impl ContactSolve {
             let c1 = self.law.switching_compression(&p1.pairs[j], &b.y, from, to);
             if let (Some(c0), Some(c1)) = (c0, c1) {
                 let theta = c0 / (c0 - c1);
+                let after = again.filter(|&(slot, _)| slot == i).map_or(0.0, |(_, after)| after);
                 if c0 != c1 && theta > EDGE && theta >= after && theta < 1.0 - EDGE && theta < first {
                     first = theta;
-                    found = Some(theta);
+                    found = Some((theta, i));
                 }
             }
         }
         found
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::mesh_force::PairKind;
+    use crate::model::parameters::ContactModel;
+
+    /// Two path pairs on the line of action whose drive compressions y_0 + e fall through zero
+    /// as y_0 goes from 0 to -1 um over a step: at the fractions e / 1 um.
+    fn crossing_at(fractions: [f64; 2]) -> (ContactSolve, MeshPosition, Solution, MeshPosition, Solution) {
+        let law = ContactLaw { model: ContactModel::Unilateral, clearance: 1e-3 };
+        let mut pos = MeshPosition::empty();
+        pos.n = 2;
+        for (slot, f) in fractions.into_iter().enumerate() {
+            pos.pairs[slot] = Pair { kind: PairKind::Path, dir: NOMINAL as u8, stiffness: 1e8, profile_error: f * 1e-6, offset: 0.0 };
+        }
+        let at = |y0: f64| {
+            let y = [y0, 0.0, 0.0, 0.0];
+            Solution { y, p: [0.0; MAX_DIRS], eval: law.evaluate(&pos.pairs[..pos.n], &y) }
+        };
+        let (a, b) = (at(0.0), at(-1e-6));
+        (ContactSolve::new(law, 1e8), pos, a, pos, b)
+    }
+
+    fn first(fractions: [f64; 2], again: Option<(usize, f64)>) -> Option<(f64, usize)> {
+        let (c, p0, a, p1, b) = crossing_at(fractions);
+        c.first_contact_change(0, &p0, &a, &p1, &b, again, f64::INFINITY).map(|(theta, slot)| ((theta * 1e6).round() / 1e6, slot))
+    }
+
+    #[test]
+    fn a_pairs_change_near_the_start_is_passed_over_for_that_pair_only() {
+        // The earliest change is found, whichever pair it is.
+        assert_eq!(first([0.02, 0.5], None), Some((0.02, 0)));
+        // Pair 0's change found again below the fraction: the next event is pair 1's.
+        assert_eq!(first([0.02, 0.5], Some((0, 0.05))), Some((0.5, 1)));
+        // Another pair's change near the start still counts, before or after the exempt one's.
+        assert_eq!(first([0.02, 0.5], Some((1, 0.05))), Some((0.02, 0)));
+        assert_eq!(first([0.02, 0.03], Some((0, 0.05))), Some((0.03, 1)));
+        // At or beyond the fraction the pair's change counts; a fraction of 0 passes nothing over.
+        assert_eq!(first([0.06, 0.5], Some((0, 0.05))), Some((0.06, 0)));
+        assert_eq!(first([0.02, 0.5], Some((0, 0.0))), Some((0.02, 0)));
+        // Nothing else changing: the passed-over change leaves no event.
+        assert_eq!(first([0.02, 2.0], Some((0, 0.05))), None);
     }
 }

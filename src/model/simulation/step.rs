@@ -5,6 +5,7 @@ use crate::model::contact_normal::IN_PLANE;
 use crate::model::dofs::NDOF;
 use crate::model::mesh_force::{PairKind, APPROACH, FAULT, MAX_DIRS, RECESS};
 
+use super::events::{Event, PairId};
 use super::mesh::EMPTY;
 use super::modal_integrator::{History, Participations, StepCache};
 use super::{Buf, Inputs, SimError, Simulation, State};
@@ -137,21 +138,22 @@ impl Simulation {
     pub(super) fn step(&mut self, h: f64) {
         let mut next = self.next.take().expect("step buffer");
         self.substep(&self.state, h, self.cache.as_deref().expect("coefficients set"), &mut next);
-        self.finish_piece(next, h, 0, false);
+        self.finish_piece(next, h, 0, None);
     }
 
-    /// `after_contact`: this piece is the rest of a step just split at a contact event.
-    pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32, after_contact: bool) {
+    /// `split_at`: the pair whose contact change this piece, the rest of a step, was split at.
+    pub(super) fn finish_piece(&mut self, mut next: Buf, h: f64, depth: u32, split_at: Option<PairId>) {
         if depth < MAX_SPLITS {
-            // In the rest of a step split at a contact event, a contact change near its start is
-            // mostly that event found again: linear interpolation had put the split a little
-            // before it. That is the error of a split a little after it, which is never refined,
-            // so it counts as located (solver.event_tolerance; docs/model.md §7). Later contact
-            // changes and zone changes are still split at. The next step's parabola may run
-            // through this piece and the kink near its start: dropping it costs more
-            // (docs/model-choices.md §7).
-            let after = if after_contact { self.params.solver_event_tolerance } else { 0.0 };
-            if let Some((theta, kinematic)) = self.first_event(&self.state, &self.pos, &next.state, &next.pos, after) {
+            // In the rest of a step split at a pair's contact change, a change of the same pair
+            // near the rest's start is that event found again: linear interpolation had put the
+            // split a little before it. That is the error of a split a little after it, which is
+            // never refined, so it counts as located (solver.event_tolerance; docs/model.md §7).
+            // Other pairs' changes and zone changes are split at as always. The next step's
+            // parabola may run through this piece and the kink near its start: dropping it costs
+            // more (docs/model-choices.md §7).
+            let again = split_at.map(|pair| (pair, self.params.solver_event_tolerance));
+            if let Some(event) = self.first_event(&self.state, &self.pos, &next.state, &next.pos, again) {
+                let theta = event.theta();
                 // The parabola's term only where substep will use it: most first pieces follow
                 // another event or are too short for their history.
                 let first_h = theta * h;
@@ -167,7 +169,7 @@ impl Simulation {
                 // not across it: the rest of the step takes it linear, and the step after that
                 // the parabola from the rest on.
                 self.state.history_step = 0.0;
-                if let Some((index, travel)) = kinematic {
+                if let Event::Zone { index, travel, .. } = event {
                     // Land exactly after the zone change; the displacement is continuous, the
                     // force may jump: start the rest of the step from its right-hand limit.
                     self.state.mesh_index = index;
@@ -178,7 +180,11 @@ impl Simulation {
                 self.modal.fill_coefficients(rest_h, false, &mut piece);
                 self.substep(&self.state, rest_h, &piece, &mut next);
                 self.piece = Some(piece);
-                self.finish_piece(next, rest_h, depth + 1, kinematic.is_none());
+                let split_at = match event {
+                    Event::Contact { pair, .. } => Some(pair),
+                    Event::Zone { .. } => None,
+                };
+                self.finish_piece(next, rest_h, depth + 1, split_at);
                 return;
             }
         }
