@@ -288,7 +288,7 @@
       <Integer min="2" max="3" start="3"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="solver.event_tolerance" valueReference="87" description="the rest of a step just split at a contact event is not split again at a contact event closer to its start than this fraction of its length (0: every event found is split, up to four a step, the method up to 0.5.0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.event_tolerance" valueReference="87" description="the rest of a step just split at a pair's contact change is not split again at a change of the same pair closer to its start than this fraction of its length (0: every event found is split, up to four a step, the method up to 0.5.0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="0.5" start="0.05"/>
     </ScalarVariable>
     <!-- 53 -->

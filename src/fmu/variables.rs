@@ -303,7 +303,7 @@ pub fn parameters() -> Vec<Param> {
             87,
             None,
             None,
-            "the rest of a step just split at a contact event is not split again at a contact event closer to its start than this fraction of its length (0: every event found is split, up to four a step, the method up to 0.5.0)",
+            "the rest of a step just split at a pair's contact change is not split again at a change of the same pair closer to its start than this fraction of its length (0: every event found is split, up to four a step, the method up to 0.5.0)",
             |p| p.solver_event_tolerance
         ),
     ]

@@ -111,10 +111,9 @@ struct ClosedFormConstants {
     w2: f64,
     /// w2 omega
     w3: f64,
-    /// 1 / w2
+    /// 1 / w2, which is also the particular solution's a below
     inv_w2: f64,
-    /// The particular solution a tau^2 + b tau + c of q'' + 2 sigma q' + w^2 q = tau^2.
-    qa: f64,
+    /// The particular solution a tau^2 + b tau + c of q'' + 2 sigma q' + w^2 q = tau^2: b and c.
     qb: f64,
     qc: f64,
 }
@@ -127,7 +126,7 @@ impl ClosedFormConstants {
         let qa = 1.0 / w2;
         let qb = -4.0 * sigma * qa / w2;
         let qc = -(2.0 * qa + 2.0 * sigma * qb) / w2;
-        ClosedFormConstants { sigma, wd, sigma_wd: sigma / wd, w2, w3: w2 * omega, inv_w2: 1.0 / w2, qa, qb, qc }
+        ClosedFormConstants { sigma, wd, sigma_wd: sigma / wd, w2, w3: w2 * omega, inv_w2: qa, qb, qc }
     }
 }
 
@@ -148,7 +147,7 @@ impl SeriesWeights {
     }
 
     /// `new` without the parabola's weights (zeros), for a step that does not take the parabola:
-    /// its sixteen divisions are a tenth of a split piece's coefficients. The others are `new`'s.
+    /// sixteen divisions fewer, whose results nothing would read. The others are `new`'s.
     pub fn linear(h: f64) -> Self {
         Self::of(h, false)
     }
@@ -209,11 +208,11 @@ impl StepCoefficients {
         Self::series_from(&ModeConstants::new(omega, zeta), &SeriesWeights::new(h))
     }
 
-    fn series_from(powers: &ModeConstants, w: &SeriesWeights) -> Self {
+    fn series_from(mode: &ModeConstants, w: &SeriesWeights) -> Self {
         let mut phi = [[0.0; 2]; 2];
         let (mut i1, mut i2) = ([0.0; 2], [0.0; 2]);
         for k in 0..SERIES_TERMS {
-            let (p, hk, c1, c2) = (&powers.powers[k], w.hk[k], w.c1[k], w.c2[k]);
+            let (p, hk, c1, c2) = (&mode.powers[k], w.hk[k], w.c1[k], w.c2[k]);
             for r in 0..2 {
                 phi[r][0] += p[r][0] * hk;
                 phi[r][1] += p[r][1] * hk;
@@ -229,11 +228,10 @@ impl StepCoefficients {
     /// through an earlier force too (docs/model.md §7). Closed form where it is well conditioned
     /// (it cancels as (omega h)^-4), else the power series.
     pub fn quadratic(&self, omega: f64, zeta: f64, h: f64) -> [f64; 2] {
-        let mode = ModeConstants::new(omega, zeta);
         if quadratic_closed_form_holds(omega, zeta, h) {
-            self.quadratic_closed_form(h, &mode.closed)
+            self.quadratic_closed_form(h, &ClosedFormConstants::new(omega, zeta))
         } else {
-            Self::quadratic_series(&mode, &SeriesWeights::new(h))
+            Self::quadratic_series(&ModeConstants::new(omega, zeta), &SeriesWeights::new(h))
         }
     }
 
@@ -248,7 +246,7 @@ impl StepCoefficients {
 
     fn quadratic_closed_form(&self, h: f64, k: &ClosedFormConstants) -> [f64; 2] {
         // Particular solution of q'' + 2 sigma q' + w^2 q = tau^2: a tau^2 + b tau + c.
-        let (qa, qb, qc) = (k.qa, k.qb, k.qc);
+        let (qa, qb, qc) = (k.inv_w2, k.qb, k.qc);
         let q = qa * h * h + qb * h + qc - self.a[0][0] * qc - self.a[0][1] * qb;
         let v = 2.0 * qa * h + qb - self.a[1][0] * qc - self.a[1][1] * qb;
         // s (s - 1) = tau^2 / h^2 - tau / h, and b1 is the response to tau / h.
@@ -256,11 +254,11 @@ impl StepCoefficients {
     }
 
     /// The response to s^2 is sum A^k h^(k+1) 2 / (k+3)!, to s sum A^k h^(k+1) / (k+2)!.
-    fn quadratic_series(powers: &ModeConstants, w: &SeriesWeights) -> [f64; 2] {
+    fn quadratic_series(mode: &ModeConstants, w: &SeriesWeights) -> [f64; 2] {
         let mut r = [0.0; 2];
         for k in 0..QUADRATIC_TERMS {
             let c = w.quad[k];
-            for (r, row) in r.iter_mut().zip(&powers.powers[k]) {
+            for (r, row) in r.iter_mut().zip(&mode.powers[k]) {
                 *r += row[1] * c;
             }
         }

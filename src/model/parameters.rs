@@ -166,10 +166,10 @@ pub struct Parameters {
     /// (the default), or 2, the force linear over each step (the only method up to 0.1.0, kept
     /// so that its results can be reproduced). docs/model.md §7.
     pub solver_order: u32,
-    /// The rest of a step just split at a contact event is not split again at a contact event
-    /// closer to its start than this fraction of its length: the event counts as located
-    /// (docs/model.md §7). 0 splits at every event found, up to four times a step, the method
-    /// up to 0.5.0.
+    /// The rest of a step just split at a pair's contact change is not split again at a change
+    /// of the same pair closer to its start than this fraction of its length: the event counts
+    /// as located (docs/model.md §7). 0 splits at every event found, up to four times a step, the
+    /// method up to 0.5.0.
     pub solver_event_tolerance: f64,
 }
 
@@ -177,8 +177,8 @@ pub struct Parameters {
 /// convergence criteria (the ensembles over seeds, and 0.5 % for a smooth run; tests/integration.rs).
 pub const DEFAULT_SOLVER_STEP: f64 = 8e-6;
 
-/// Default `solver_event_tolerance` (docs/model.md §7, docs/model-choices.md §7): a contact event
-/// re-found within 5 % of a split step's rest is not split again.
+/// Default `solver_event_tolerance` (docs/model.md §7, docs/model-choices.md §7): the pair's
+/// change re-found within 5 % of a split step's rest is not split again.
 pub const DEFAULT_EVENT_TOLERANCE: f64 = 0.05;
 
 /// Solid disc of the tip radius with the given polar inertia (docs/model.md §6 [choice]).
