@@ -99,6 +99,42 @@ fn run_reversing(p: Parameters) -> u64 {
     h
 }
 
+/// The per-seed build's bits: every node of both gears' tables and every value of both gears'
+/// inspection (the draw's at level 1 and a fresh one), over seeds, grades and draw settings.
+fn build_fingerprint() -> u64 {
+    use geardyn::model::as_manufactured::DeviationLevel;
+    use geardyn::model::gear_flanks::GearFlanks;
+    use geardyn::model::parameters::ProfileModel;
+    use geardyn::model::profile_deviation::ProfileDeviations;
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for seed in 0..12u64 {
+        let set = if seed < 8 { Parameters::set_a() } else { Parameters::set_b() };
+        let mut p = set.with_grade(4 + (seed % 8) as u32).with_seed(seed);
+        p.deviation_level = if seed % 3 == 1 { DeviationLevel::Top } else { DeviationLevel::Uniform };
+        p.pitch_deviations = seed % 4 != 2;
+        p.roughness_spline = seed % 5 != 3;
+        if seed == 11 {
+            p = p.with_profile_model(ProfileModel::Paper);
+        }
+        let d = ProfileDeviations::new(&p).expect("valid case");
+        for (pinion, g) in [(true, &d.pinion), (false, &d.gear)] {
+            for k in 0..g.teeth() {
+                d.table(pinion, k).values().iter().for_each(|&v| fold(&mut h, v));
+            }
+            let mut inspections = vec![d.inspection(pinion)];
+            if let GearFlanks::AsManufactured(m) = g {
+                inspections.push(m.unit_inspection().clone());
+            }
+            // Debug prints every f64 as its shortest round trip: the bits, as text.
+            for b in format!("{inspections:?}").bytes() {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x100_0000_01b3);
+            }
+        }
+    }
+    h
+}
+
 fn main() {
     let a = Parameters::set_a();
     let mut linear = a.clone().with_fault(3e-3);
@@ -121,4 +157,5 @@ fn main() {
     }
     let h = run_reversing(a.with_fault(3e-3));
     println!("{h:016x} {:>6}  set A, d = 3 mm, the motor reversed and a snapshot restored", "-");
+    println!("{:016x} {:>6}  the per-seed build: tables and inspections of 12 drawn pairs", build_fingerprint(), "-");
 }

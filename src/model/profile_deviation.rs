@@ -237,6 +237,13 @@ impl ProfileDeviations {
         self.enabled
     }
 
+    /// The table the mesh looks tooth k of the pinion (true) or the gear up in: its deviation
+    /// along the line of action at u in [0, 1], position included.
+    pub fn table(&self, pinion: bool, tooth: usize) -> &UniformTable {
+        let tables = if pinion { &self.pinion_tables } else { &self.gear_tables };
+        &tables[tooth]
+    }
+
     /// The inspection of the pinion (true) or the gear (false), as a gear measuring machine, a
     /// runout tester and a single-flank tester report it (docs/model.md §3.1).
     pub fn inspection(&self, pinion: bool) -> GearInspection {
