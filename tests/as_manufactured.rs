@@ -70,6 +70,34 @@ fn a_drawn_gears_inspection_is_its_draws_scaled_by_the_level() {
     }
 }
 
+/// The tables and the inspection sample every tooth at shared u with the parts common to the
+/// teeth computed once: the values are the pointwise deviation's and profile trace's, bit for
+/// bit (a measured-gear file written from the one is read back as the other).
+#[test]
+fn a_drawn_gear_sampled_at_shared_points_gives_its_pointwise_deviations() {
+    for p in [Parameters::set_a().with_seed(3), Parameters::set_b().with_grade(9).with_seed(4)] {
+        let d = ProfileDeviations::new(&p).unwrap();
+        for (pinion, g) in [(true, &d.pinion), (false, &d.gear)] {
+            let GearFlanks::AsManufactured(g) = g else { panic!("the sets' gears are drawn as manufactured") };
+            let u: Vec<f64> = (0..=200).map(|i| i as f64 / 200.0).chain([-0.1, g.frame.reference_u, 1.3]).collect();
+            for (k, row) in g.sample(&u).iter().enumerate() {
+                for (&u, &v) in u.iter().zip(row) {
+                    assert_eq!(v.to_bits(), g.deviation(k, u).to_bits(), "tooth {k} at u = {u}");
+                    // The profile trace is the deviation less the position.
+                    let position = maths::cos(g.frame.pressure_angle) * g.cumulative_pitch(k);
+                    assert_eq!((g.profile(k, u) + position).to_bits(), v.to_bits(), "tooth {k} at u = {u}");
+                }
+            }
+            // The mesh's table holds the same values at its nodes.
+            let values = d.table(pinion, 0).values();
+            let nodes = geardyn::model::table::nodes(0.0, 1.0, values.len());
+            for (i, (&v, u)) in values.iter().zip(nodes).enumerate() {
+                assert_eq!(v.to_bits(), g.deviation(0, u).to_bits(), "node {i}");
+            }
+        }
+    }
+}
+
 #[test]
 fn every_gear_drawn_as_manufactured_classifies_as_exactly_its_grade() {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

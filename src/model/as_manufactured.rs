@@ -18,8 +18,8 @@ use crate::maths;
 use std::f64::consts::PI;
 
 use super::gear_flanks::{FlankFrame, EVALUATION_RANGE};
-use super::inspection::{self, GearInspection};
-use super::profile_deviation::{natural_spline_curvature, spline_at, UniformStream};
+use super::inspection::{self, GearInspection, Sampler};
+use super::profile_deviation::{natural_spline_curvature, spline_at, SplinePoint, UniformStream};
 use super::tolerances::FlankTolerances;
 
 /// Where inside its grade's window a gear's deviations lie (docs/model-choices.md §3.1).
@@ -133,18 +133,10 @@ impl ManufacturedGear {
         };
         // The common form's shape scaled to a form deviation of 1 (the weights are never both 0
         // but with probability 0; then the form is absent).
-        let shape = inspection::profile_form(|u| {
-            let (p2, p3) = legendre(u);
-            form_weights[0] * p2 + form_weights[1] * p3
-        });
+        let shape = inspection::profile_form(|u| gear.shape(u));
         gear.form_norm = if shape > 0.0 { 1.0 / shape } else { 0.0 };
         // Inspection at level 1 gives the window of the level exactly (homogeneous of degree one).
-        let unit = {
-            // Each tooth's deviation with its constants computed once: the inspection samples it
-            // thousands of times.
-            let teeth: Vec<_> = (0..frame.teeth as usize).map(|k| gear.deviation_of(k)).collect();
-            inspection::inspect(&frame, teeth.len(), |k, u| teeth[k](u), Some(&gear.runout_readings()))
-        };
+        let unit = gear.inspection();
         let (lo, hi) = level_window(&unit, &tol, &below);
         gear.level = match s.level {
             DeviationLevel::Uniform => lo + (hi - lo) * (1.0 - level_draw),
@@ -169,7 +161,60 @@ impl ManufacturedGear {
 
     /// Eccentricity's displacement of tooth k's flank at u along the line of action, before the level.
     fn eccentric(&self, tooth: usize, u: f64) -> f64 {
-        self.eccentricity * maths::sin(self.frame.rotation(tooth, u) + self.eccentricity_phase)
+        self.eccentric_at(self.frame.tooth_angle(tooth), self.frame.turn(u))
+    }
+
+    /// `eccentric` of the tooth at `angle` on the gear, turned by `turn` from its first contact.
+    fn eccentric_at(&self, angle: f64, turn: f64) -> f64 {
+        self.eccentricity * maths::sin(angle + turn + self.eccentricity_phase)
+    }
+
+    /// The common form's shape at u.
+    fn shape(&self, u: f64) -> f64 {
+        let (p2, p3) = legendre(u);
+        self.form_weights[0] * p2 + self.form_weights[1] * p3
+    }
+
+    /// What the deviation at u needs that is the same for every tooth.
+    pub fn abscissa(&self, u: f64) -> Abscissa {
+        let u0 = self.frame.reference_u;
+        let points = self.teeth.first().map_or(2, |t| t.roughness.len());
+        Abscissa { u, arm: u - u0, shape: self.shape(u) - self.shape(u0), spline: SplinePoint::at(points, u), turn: self.frame.turn(u) }
+    }
+
+    /// Tooth k's terms that do not depend on u; with its position for the deviation, without
+    /// for the profile trace.
+    fn terms(&self, tooth: usize, position: bool) -> ToothTerms {
+        let t = &self.teeth[tooth];
+        let u0 = self.frame.reference_u;
+        ToothTerms {
+            tooth,
+            angle: self.frame.tooth_angle(tooth),
+            form: t.form * self.form_norm,
+            rough0: spline_at(&t.roughness, &t.curvature, u0),
+            ecc0: self.eccentric(tooth, u0),
+            position: position.then(|| maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth)),
+        }
+    }
+
+    /// The one formula of a tooth's deviation (docs/model.md §3.1): slope, common form and
+    /// roughness, and the eccentricity, each relative to the reference circle, times the level;
+    /// then the position.
+    #[inline(always)]
+    fn value(&self, k: &ToothTerms, a: &Abscissa) -> f64 {
+        let t = &self.teeth[k.tooth];
+        // A tooth whose roughness was given other points than the first tooth's (the fields are
+        // public) finds u among its own.
+        let spline = if a.spline.points() == t.roughness.len() { a.spline } else { SplinePoint::at(t.roughness.len(), a.u) };
+        let slope = t.slope * a.arm / EVALUATION_RANGE;
+        let form = k.form * a.shape;
+        let rough = self.roughness * (spline.eval(&t.roughness, &t.curvature) - k.rough0);
+        let ecc = self.eccentric_at(k.angle, a.turn) - k.ecc0;
+        let profile = self.level * (slope + form + rough + ecc);
+        match k.position {
+            Some(p) => profile + p,
+            None => profile,
+        }
     }
 
     /// The profile trace of tooth k at u: its deviation relative to its position at the reference
@@ -179,23 +224,10 @@ impl ManufacturedGear {
     }
 
     /// `profile` of tooth k as a function of u, with its terms at the reference circle computed
-    /// once: a table samples it at every node.
+    /// once.
     pub fn profile_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
-        let t = &self.teeth[tooth];
-        let f = &self.frame;
-        let (u0, w) = (f.reference_u, self.form_weights);
-        let shape = move |u| {
-            let (p2, p3) = legendre(u);
-            w[0] * p2 + w[1] * p3
-        };
-        let (shape0, rough0, ecc0) = (shape(u0), spline_at(&t.roughness, &t.curvature, u0), self.eccentric(tooth, u0));
-        move |u| {
-            let slope = t.slope * (u - u0) / EVALUATION_RANGE;
-            let form = t.form * self.form_norm * (shape(u) - shape0);
-            let rough = self.roughness * (spline_at(&t.roughness, &t.curvature, u) - rough0);
-            let ecc = self.eccentric(tooth, u) - ecc0;
-            self.level * (slope + form + rough + ecc)
-        }
+        let k = self.terms(tooth, false);
+        move |u| self.value(&k, &self.abscissa(u))
     }
 
     /// Cumulative pitch deviation of tooth k: its flank's position at the reference circle,
@@ -213,9 +245,14 @@ impl ManufacturedGear {
     /// `deviation` of tooth k as a function of u, its position computed once (the mesh's table
     /// of the tooth samples it).
     pub fn deviation_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
-        let profile = self.profile_of(tooth);
-        let position = maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth);
-        move |u| profile(u) + position
+        let k = self.terms(tooth, true);
+        move |u| self.value(&k, &self.abscissa(u))
+    }
+
+    /// Every tooth's `deviation` at each of `u`: the parts common to the teeth once per u, each
+    /// tooth's own once per tooth (the tables' nodes and the inspection's traces).
+    pub fn sample(&self, u: &[f64]) -> Vec<Vec<f64>> {
+        Deviations::of(self).sample(u)
     }
 
     /// Radial position of a ball probe in each gap (gap k between teeth k and k+1), m: the
@@ -239,8 +276,61 @@ impl ManufacturedGear {
 
     /// The gear's inspection, as a measuring machine and a runout tester report it.
     pub fn inspection(&self) -> GearInspection {
-        let teeth: Vec<_> = (0..self.teeth.len()).map(|k| self.deviation_of(k)).collect();
-        inspection::inspect(&self.frame, teeth.len(), |k, u| teeth[k](u), Some(&self.runout_readings()))
+        inspection::inspect_sampled(&self.frame, &Deviations::of(self), Some(&self.runout_readings()))
+    }
+}
+
+/// What a tooth's deviation at u needs of u alone: computed once per u where every tooth of a
+/// gear is sampled at the same u.
+#[derive(Clone, Copy, Debug)]
+pub struct Abscissa {
+    u: f64,
+    /// u less the reference circle's u.
+    arm: f64,
+    /// The common form's shape at u less at the reference circle.
+    shape: f64,
+    spline: SplinePoint,
+    /// The gear's turn from a tooth's first contact to u, rad.
+    turn: f64,
+}
+
+/// What a tooth's deviation needs of the tooth alone.
+#[derive(Clone, Copy, Debug)]
+struct ToothTerms {
+    tooth: usize,
+    /// The tooth's angle on the gear, rad.
+    angle: f64,
+    /// Its form amplitude times the shape's norm.
+    form: f64,
+    /// Its roughness and eccentricity terms at the reference circle.
+    rough0: f64,
+    ecc0: f64,
+    /// Its position along the line of action (None: the profile trace alone).
+    position: Option<f64>,
+}
+
+/// A gear's deviations with every tooth's terms computed once, as the inspection samples them.
+struct Deviations<'a> {
+    gear: &'a ManufacturedGear,
+    teeth: Vec<ToothTerms>,
+}
+
+impl<'a> Deviations<'a> {
+    fn of(gear: &'a ManufacturedGear) -> Self {
+        Deviations { gear, teeth: (0..gear.teeth.len()).map(|k| gear.terms(k, true)).collect() }
+    }
+}
+
+impl Sampler for Deviations<'_> {
+    fn teeth(&self) -> usize {
+        self.teeth.len()
+    }
+    fn deviation(&self, tooth: usize, u: f64) -> f64 {
+        self.gear.value(&self.teeth[tooth], &self.gear.abscissa(u))
+    }
+    fn sample(&self, u: &[f64]) -> Vec<Vec<f64>> {
+        let at: Vec<Abscissa> = u.iter().map(|&u| self.gear.abscissa(u)).collect();
+        self.teeth.iter().map(|k| at.iter().map(|a| self.gear.value(k, a)).collect()).collect()
     }
 }
 

@@ -61,8 +61,18 @@ impl FlankFrame {
     /// Rotation of the gear, rad (up to a constant), at which tooth k touches at u: teeth enter
     /// the mesh in the order of their index, one base pitch apart.
     pub fn rotation(&self, tooth: usize, u: f64) -> f64 {
+        self.tooth_angle(tooth) + self.turn(u)
+    }
+
+    /// The part of `rotation` that is tooth k's: its angle on the gear, rad.
+    pub fn tooth_angle(&self, tooth: usize) -> f64 {
+        2.0 * PI * tooth as f64 / self.teeth as f64
+    }
+
+    /// The part of `rotation` that is u's: the turn from a tooth's first contact to u, rad.
+    pub fn turn(&self, u: f64) -> f64 {
         let along = if self.sense > 0.0 { u } else { 1.0 - u };
-        2.0 * PI * tooth as f64 / self.teeth as f64 + along * self.length / self.base_radius
+        along * self.length / self.base_radius
     }
 
     /// Roll distance of u, m (the abscissa of a profile trace).

@@ -178,41 +178,88 @@ fn trace_u(i: usize) -> f64 {
     EVALUATION_RANGE * i as f64 / (TRACE_POINTS - 1) as f64
 }
 
-/// (F_alpha, f_f_alpha, f_H_alpha) of one trace over the evaluation range.
-fn profile_elements(f: impl Fn(f64) -> f64) -> (f64, f64, f64) {
-    let y: Vec<f64> = (0..TRACE_POINTS).map(|i| f(trace_u(i))).collect();
-    let n = TRACE_POINTS as f64;
-    let mean_x = (0..TRACE_POINTS).map(trace_u).sum::<f64>() / n;
-    let mean_y = y.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (i, yi) in y.iter().enumerate() {
-        let dx = trace_u(i) - mean_x;
-        sxy += dx * (yi - mean_y);
-        sxx += dx * dx;
+/// A gear's deviations as the inspection reads them: tooth k's deviation along the line of
+/// action at u, position included, m.
+pub trait Sampler {
+    fn teeth(&self) -> usize;
+    fn deviation(&self, tooth: usize, u: f64) -> f64;
+    /// Every tooth's `deviation` at each of `u`, the same values: a model whose deviation has
+    /// parts common to its teeth computes them once per u here (the profile traces).
+    fn sample(&self, u: &[f64]) -> Vec<Vec<f64>> {
+        (0..self.teeth()).map(|k| u.iter().map(|&u| self.deviation(k, u)).collect()).collect()
     }
-    let b = sxy / sxx;
-    let range = |v: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
-        hi - lo
-    };
-    let total = range(&mut y.iter().copied());
-    let form = range(&mut y.iter().enumerate().map(|(i, yi)| yi - b * trace_u(i)));
-    (total, form, b * EVALUATION_RANGE)
+}
+
+/// A `Sampler` of a gear of `.0` teeth, point by point from a function of (tooth, u).
+pub struct ByPoint<F: Fn(usize, f64) -> f64>(pub usize, pub F);
+
+impl<F: Fn(usize, f64) -> f64> Sampler for ByPoint<F> {
+    fn teeth(&self) -> usize {
+        self.0
+    }
+    fn deviation(&self, tooth: usize, u: f64) -> f64 {
+        (self.1)(tooth, u)
+    }
+}
+
+/// The trace points' u, and what the least-squares line needs of them alone: the same for every
+/// trace, so computed once per inspection.
+struct TracePoints {
+    u: Vec<f64>,
+    /// u less the points' mean u, and the sum of its squares.
+    du: Vec<f64>,
+    sxx: f64,
+}
+
+impl TracePoints {
+    fn new() -> Self {
+        let u: Vec<f64> = (0..TRACE_POINTS).map(trace_u).collect();
+        let mean_u = u.iter().sum::<f64>() / TRACE_POINTS as f64;
+        let du: Vec<f64> = u.iter().map(|u| u - mean_u).collect();
+        let sxx = du.iter().fold(0.0, |s, d| s + d * d);
+        TracePoints { u, du, sxx }
+    }
+
+    /// (F_alpha, f_f_alpha, f_H_alpha) of one trace over the evaluation range, its values at
+    /// these points.
+    fn profile_elements(&self, y: &[f64]) -> (f64, f64, f64) {
+        debug_assert_eq!(y.len(), TRACE_POINTS);
+        let mean_y = y.iter().sum::<f64>() / TRACE_POINTS as f64;
+        let sxy = self.du.iter().zip(y).fold(0.0, |s, (dx, yi)| s + dx * (yi - mean_y));
+        let b = sxy / self.sxx;
+        let range = |v: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+            hi - lo
+        };
+        let total = range(&mut y.iter().copied());
+        let form = range(&mut y.iter().zip(&self.u).map(|(yi, u)| yi - b * u));
+        (total, form, b * EVALUATION_RANGE)
+    }
 }
 
 /// Profile form deviation of one trace (for scaling a shape).
 pub fn profile_form(f: impl Fn(f64) -> f64) -> f64 {
-    profile_elements(f).1
+    let points = TracePoints::new();
+    let y: Vec<f64> = points.u.iter().map(|&u| f(u)).collect();
+    points.profile_elements(&y).1
 }
 
 /// The inspection of a gear of `teeth` teeth whose tooth k deviates by `deviation(k, u)` along the
 /// line of action (position included), with optional ball-probe readings per gap.
 pub fn inspect(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) -> f64, runout: Option<&[f64]>) -> GearInspection {
+    inspect_sampled(frame, &ByPoint(teeth, deviation), runout)
+}
+
+/// `inspect` of a gear's deviations as a `Sampler` gives them.
+pub fn inspect_sampled(frame: &FlankFrame, gear: &impl Sampler, runout: Option<&[f64]>) -> GearInspection {
+    let teeth = gear.teeth();
     let cos = maths::cos(frame.pressure_angle);
-    let pitch: Vec<f64> = (0..teeth).map(|k| deviation(k, frame.reference_u) / cos).collect();
+    let pitch: Vec<f64> = (0..teeth).map(|k| gear.deviation(k, frame.reference_u) / cos).collect();
+    let points = TracePoints::new();
+    let traces = gear.sample(&points.u);
     let tooth: Vec<ToothInspection> = (0..teeth)
         .map(|k| {
-            let (total, form, slope) = profile_elements(|u| deviation(k, u));
+            let (total, form, slope) = points.profile_elements(&traces[k]);
             let prev = pitch[(k + teeth - 1) % teeth];
             ToothInspection {
                 profile_total: total,
@@ -225,27 +272,8 @@ pub fn inspect(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) 
         .collect();
     let max = |f: &dyn Fn(&ToothInspection) -> f64| tooth.iter().map(f).fold(0.0, f64::max);
     let range = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max) - v.iter().copied().fold(f64::INFINITY, f64::min);
-    let trace = composite_trace(frame, teeth, &deviation);
-    let per_pitch = COMPOSITE_POINTS;
-    // A window wraps round the gear at most once (below).
-    debug_assert!(trace.is_empty() || trace.len() >= per_pitch);
-    let composite_tooth = (0..trace.len())
-        .map(|i| {
-            // The window of per_pitch + 1 points from i, wrapping round the gear, in one pass
-            // over two slices: the maximum and the minimum do not depend on the order they are
-            // taken in (f64::max and min are exact and pass over NaN), so this is the range of
-            // the window as collected.
-            let n = trace.len();
-            let end = i + per_pitch + 1;
-            let (head, wrap) = (&trace[i..end.min(n)], &trace[..end.saturating_sub(n)]);
-            let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
-            for &v in head.iter().chain(wrap) {
-                hi = hi.max(v);
-                lo = lo.min(v);
-            }
-            hi - lo
-        })
-        .fold(0.0, f64::max);
+    let trace = composite_trace(frame, teeth, |k, u| gear.deviation(k, u));
+    let composite_tooth = window_ranges(&trace, COMPOSITE_POINTS + 1).into_iter().fold(0.0, f64::max);
     GearInspection {
         profile_total: max(&|t| t.profile_total),
         profile_form: max(&|t| t.profile_form),
@@ -261,6 +289,40 @@ pub fn inspect(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) 
     }
 }
 
+/// The range (largest less smallest) of each window of `w` consecutive values from every index
+/// of a cyclic `trace`, wrapping round its end. The van Herk-Gil-Werman
+/// scheme: blocks of w, running maxima and minima from each block's start and from its end, so
+/// that each window's extremes are one comparison each instead of w. f64::max and min are exact,
+/// commutative and associative (a NaN is passed over), so these are the extremes a pass over
+/// each window gives, bit for bit.
+fn window_ranges(trace: &[f64], w: usize) -> Vec<f64> {
+    let n = trace.len();
+    if n == 0 || w == 0 {
+        return vec![];
+    }
+    // The trace continued cyclically by w - 1 values: window i is ext[i..i + w].
+    let ext: Vec<f64> = (0..n + w - 1).map(|j| trace[j % n]).collect();
+    let len = ext.len();
+    let (mut up_hi, mut up_lo) = (vec![0.0; len], vec![0.0; len]);
+    let (mut down_hi, mut down_lo) = (vec![0.0; len], vec![0.0; len]);
+    for start in (0..len).step_by(w) {
+        let end = (start + w).min(len);
+        let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+        for j in start..end {
+            (hi, lo) = (hi.max(ext[j]), lo.min(ext[j]));
+            (up_hi[j], up_lo[j]) = (hi, lo);
+        }
+        let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+        for j in (start..end).rev() {
+            (hi, lo) = (hi.max(ext[j]), lo.min(ext[j]));
+            (down_hi[j], down_lo[j]) = (hi, lo);
+        }
+    }
+    // Window i spans the end of i's block (from i) and the start of the next (to i + w - 1),
+    // or lies in one block where i starts it.
+    (0..n).map(|i| down_hi[i].max(up_hi[i + w - 1]) - down_lo[i].min(up_lo[i + w - 1])).collect()
+}
+
 /// The largest `deviation(m, along)` over the teeth in the path at mesh travel x: tooth m entered
 /// at m x pitch and touches at `along` = (x - m pitch) / length in [0, 1]. A rigid, unloaded
 /// mesh follows the tooth (or pair) with the most material.
@@ -272,7 +334,7 @@ pub fn leading(x: f64, pitch: f64, length: f64, deviation: impl Fn(i64, f64) -> 
 
 /// Transmission error of the gear against a perfect master of the same path of contact, over
 /// one revolution, tangential at the reference circle.
-fn composite_trace(frame: &FlankFrame, teeth: usize, deviation: &impl Fn(usize, f64) -> f64) -> Vec<f64> {
+fn composite_trace(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) -> f64) -> Vec<f64> {
     let pb = 2.0 * PI * frame.base_radius / teeth as f64;
     let cos = maths::cos(frame.pressure_angle);
     (0..teeth * COMPOSITE_POINTS)
@@ -285,4 +347,33 @@ fn composite_trace(frame: &FlankFrame, teeth: usize, deviation: &impl Fn(usize, 
             lead / cos
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The block scheme gives each window's range as a pass over the window does, bit for bit,
+    /// wrapping round the end, for windows shorter than, as long as and longer than the trace.
+    #[test]
+    fn window_ranges_are_each_windows_range() {
+        // A rough, unsorted trace with repeated values and signed zeros.
+        let trace: Vec<f64> = (0..203).map(|i| ((i * 7919 % 211) as f64 - 105.0) * 1e-7 * if i % 13 == 0 { 0.0 } else { 1.0 }).collect();
+        for n in [1, 2, 64, 65, 203] {
+            let t = &trace[..n];
+            for w in [1, 2, 5, 64, 65, 66, 130] {
+                let by_window: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let v = (i..i + w).map(|j| t[j % n]);
+                        v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
+                    })
+                    .collect();
+                let got = window_ranges(t, w);
+                assert_eq!(got.len(), n);
+                for (i, (a, b)) in got.iter().zip(&by_window).enumerate() {
+                    assert_eq!(a.to_bits(), b.to_bits(), "n {n}, w {w}, window {i}");
+                }
+            }
+        }
+    }
 }

@@ -16,7 +16,7 @@ use super::geometry::Geometry;
 use super::inspection::{self, GearInspection};
 use super::measured_gear::MeasuredGear;
 use super::parameters::{GearParameters, ParameterError, Parameters, ProfileModel};
-use super::table::UniformTable;
+use super::table::{self, UniformTable};
 
 /// DIN 3962 nominal values by grade 1..12 (paper Table 2), um.
 const F_HA: [f64; 12] = [1.0, 1.5, 2.0, 3.0, 4.5, 6.0, 9.0, 12.0, 18.0, 28.0, 45.0, 71.0];
@@ -83,20 +83,51 @@ pub fn natural_spline_curvature(y: &[f64]) -> Vec<f64> {
 /// A natural cubic spline through equally spaced `values` over u in [0, 1] (second derivatives
 /// `curvature`, per node spacing squared), or straight lines between them with `curvature` empty.
 pub fn spline_at(values: &[f64], curvature: &[f64], u: f64) -> f64 {
-    let n = values.len();
-    let x = u.clamp(0.0, 1.0) * (n - 1) as f64;
-    // Through i64: the same whole number as through usize (x lies in [0, n - 1], a NaN gives 0),
-    // for fewer instructions each way (the tables and the inspection call this for every node).
-    let i = (x as i64).min(n as i64 - 2);
-    let f = x - i as f64;
-    let i = i as usize;
-    let (y0, y1) = (values[i], values[i + 1]);
-    let linear = y0 + (y1 - y0) * f;
-    if curvature.is_empty() {
-        return linear;
+    SplinePoint::at(values.len(), u).eval(values, curvature)
+}
+
+/// Where u falls among `points` equally spaced spline points, and the weights of the interval's
+/// ends there: what `spline_at` needs of u, computed once where many splines on the same points
+/// are evaluated at the same u (every tooth of a gear, at the tables' nodes).
+#[derive(Clone, Copy, Debug)]
+pub struct SplinePoint {
+    points: usize,
+    i: usize,
+    f: f64,
+    /// f (1 - f) / 6, 2 - f and 1 + f: the curvature's weights.
+    bend: f64,
+    lower: f64,
+    upper: f64,
+}
+
+impl SplinePoint {
+    pub fn at(points: usize, u: f64) -> Self {
+        let x = u.clamp(0.0, 1.0) * (points - 1) as f64;
+        // Through i64: the same whole number as through usize (x lies in [0, n - 1], a NaN gives 0),
+        // for fewer instructions each way.
+        let i = (x as i64).min(points as i64 - 2);
+        let f = x - i as f64;
+        SplinePoint { points, i: i as usize, f, bend: f * (1.0 - f) / 6.0, lower: 2.0 - f, upper: 1.0 + f }
     }
-    let (m0, m1) = (curvature[i], curvature[i + 1]);
-    linear - f * (1.0 - f) / 6.0 * ((2.0 - f) * m0 + (1.0 + f) * m1)
+
+    /// The spline through `values` (as many as this point was found among) at this point.
+    #[inline]
+    pub fn eval(&self, values: &[f64], curvature: &[f64]) -> f64 {
+        debug_assert_eq!(values.len(), self.points);
+        let (i, f) = (self.i, self.f);
+        let (y0, y1) = (values[i], values[i + 1]);
+        let linear = y0 + (y1 - y0) * f;
+        if curvature.is_empty() {
+            return linear;
+        }
+        let (m0, m1) = (curvature[i], curvature[i + 1]);
+        linear - self.bend * (self.lower * m0 + self.upper * m1)
+    }
+
+    /// The number of spline points this point was found among.
+    pub fn points(&self) -> usize {
+        self.points
+    }
 }
 
 impl ToothProfile {
@@ -250,6 +281,9 @@ impl ProfileDeviations {
         let (flanks, frame) = if pinion { (&self.pinion, &self.pinion_frame) } else { (&self.gear, &self.gear_frame) };
         // With the deviations off the mesh sees ideal involutes, and so does the inspection.
         let on = self.enabled;
+        if let (true, GearFlanks::AsManufactured(g)) = (on, flanks) {
+            return g.inspection();
+        }
         let runout = flanks.runout_readings().map(|r| if on { r } else { vec![0.0; r.len()] });
         let teeth: Vec<_> = (0..flanks.teeth()).map(|k| flanks.deviation_of(k)).collect();
         inspection::inspect(frame, teeth.len(), |k, u| if on { teeth[k](u) } else { 0.0 }, runout.as_deref())
@@ -318,15 +352,14 @@ fn gcd(a: i64, b: i64) -> i64 {
 fn tables(flanks: &GearFlanks, n: usize) -> Vec<UniformTable> {
     match flanks {
         GearFlanks::Paper(teeth) => teeth.iter().map(|t| UniformTable::from_fn(0.0, 1.0, n, |u| t.deviation(u))).collect(),
-        GearFlanks::AsManufactured(g) => (0..g.teeth.len()).map(|k| UniformTable::from_fn(0.0, 1.0, n, g.deviation_of(k))).collect(),
+        GearFlanks::AsManufactured(g) => {
+            let nodes: Vec<f64> = table::nodes(0.0, 1.0, n).collect();
+            g.sample(&nodes).into_iter().map(|values| UniformTable::on_nodes(0.0, 1.0, values)).collect()
+        }
         GearFlanks::Measured(g) => (0..g.teeth.len())
             .map(|k| match g.uniform_values(k) {
-                // Through from_fn, node by node, so the grid's spacing is computed as a drawn
-                // gear's table computes it (from_values can differ in the last bit of 1/dx).
-                Some(values) => {
-                    let mut next = values.iter();
-                    UniformTable::from_fn(0.0, 1.0, values.len(), |_| *next.next().expect("one value per node"))
-                }
+                // Spaced as a drawn gear's table (from_values can differ in the last bit of 1/dx).
+                Some(values) => UniformTable::on_nodes(0.0, 1.0, values),
                 None => UniformTable::from_fn(0.0, 1.0, n, |u| g.deviation(k, u)),
             })
             .collect(),

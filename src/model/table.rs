@@ -8,12 +8,19 @@ use crate::maths;
 pub struct UniformTable(UniformTableN<1>);
 
 impl UniformTable {
-    /// `n >= 2` samples of `f` from `x0` to `x1` inclusive.
-    pub fn from_fn(x0: f64, x1: f64, n: usize, mut f: impl FnMut(f64) -> f64) -> Self {
+    /// `n >= 2` samples of `f` from `x0` to `x1` inclusive, at `nodes(x0, x1, n)`.
+    pub fn from_fn(x0: f64, x1: f64, n: usize, f: impl FnMut(f64) -> f64) -> Self {
+        assert!(n >= 2 && x1 > x0);
+        Self::on_nodes(x0, x1, nodes(x0, x1, n).map(f).collect())
+    }
+
+    /// The table of `values` at `nodes(x0, x1, values.len())`, spaced as `from_fn` spaces them
+    /// (`from_values` can differ in the last bit of 1/dx).
+    pub fn on_nodes(x0: f64, x1: f64, values: Vec<f64>) -> Self {
+        let n = values.len();
         assert!(n >= 2 && x1 > x0);
         let dx = (x1 - x0) / (n - 1) as f64;
-        let values = (0..n).map(|i| [f(x0 + dx * i as f64)]).collect();
-        UniformTable(UniformTableN::with_spacing(x0, 1.0 / dx, values))
+        UniformTable(UniformTableN::with_spacing(x0, 1.0 / dx, values.into_iter().map(|v| [v]).collect()))
     }
 
     pub fn from_values(x0: f64, x1: f64, values: Vec<f64>) -> Self {
@@ -33,6 +40,12 @@ impl UniformTable {
     pub fn x(&self, i: usize) -> f64 {
         self.0.x0 + i as f64 / self.0.inv_dx
     }
+}
+
+/// The `n >= 2` nodes of a uniform grid from `x0` to `x1` inclusive, as the tables sample them.
+pub fn nodes(x0: f64, x1: f64, n: usize) -> impl Iterator<Item = f64> {
+    let dx = (x1 - x0) / (n - 1) as f64;
+    (0..n).map(move |i| x0 + dx * i as f64)
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n), for the stiffness integrals.
