@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ad0ca66d-87e3-f025-dadb-8685c6a76b80}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.6.0" generationTool="GearDyn 0.6.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearDyn" guid="{ad0ca66d-87e3-f025-dadb-8685c6a76b80}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.7.0" generationTool="GearDyn 0.7.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

@@ -56,7 +56,7 @@ OPT = {"StartTime": 0.0, "StopTime": 0.2, "StepSize": 1.25e-4, "RelTol": 1e-6}
 # reproduces, given that release's settings as extra start values: 0.1.0's solver,
 # up to 0.2.0 the paper's profile model (profile_model = paper, value 2 of ProfileModel), and up
 # to 0.3.0 the synchronous average of the point value at every solver step (sensor.sample_rate 0),
-# and up to 0.5.0 every event found split (solver.event_tolerance 0).
+# up to 0.5.0 every event found split (solver.event_tolerance 0), and 0.6.0's are the defaults.
 EVERY_EVENT = {"solver.event_tolerance": 0.0}
 POINT_SA = {"sensor.sample_rate": 0.0} | EVERY_EVENT
 PAPER = {"profile_model": 2} | POINT_SA
@@ -66,11 +66,13 @@ LEGACY = {
     "0.3.0": POINT_SA,
     "0.4.0": EVERY_EVENT,
     "0.5.0": EVERY_EVENT,
+    "0.6.0": {},
 }
-# Up to 0.4.0 the maths came from the platform's libm; 0.5.0's own (src/maths.rs) moves the last
-# bits, so those references are reproduced to within this share of each signal's scale, not
-# byte for byte (0.5.0's worst is 1.5e-10, fault.contact_angle of SetA_F3). 0.5.0's own are
-# reproduced byte for byte.
+# Up to 0.4.0 the maths came from the platform's libm; 0.5.0's own (src/maths.rs) moved the last
+# bits, and 0.7.0's build of the drawn gears' tables (the eccentricity by angle addition, the
+# roughness spline multiplied out, the inspection's sums in lanes) moved them again, so every
+# earlier release's references are reproduced to within this share of each signal's scale, not
+# byte for byte.
 LEGACY_TOLERANCE = 1e-8
 SETTLE = {"sa.settle_time": 0.02}
 

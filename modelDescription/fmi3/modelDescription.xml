@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GearDyn" instantiationToken="{03a034c2-4e20-3b1d-4d41-11032a5cf75c}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.6.0" generationTool="GearDyn 0.6.0 (Rust)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GearDyn" instantiationToken="{03a034c2-4e20-3b1d-4d41-11032a5cf75c}" description="Spur gear transmission with per-tooth profile deviations and a tooth-face fault (13 DOF)" version="0.7.0" generationTool="GearDyn 0.7.0 (Rust)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GearDyn" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">

@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 
 use super::gear_flanks::{FlankFrame, EVALUATION_RANGE};
 use super::inspection::{self, GearInspection, Sampler};
-use super::profile_deviation::{natural_spline_curvature, spline_at, SplinePoint, UniformStream};
+use super::profile_deviation::{natural_spline_curvature, spline_at, spline_interval, SplinePiece, UniformStream};
 use super::tolerances::FlankTolerances;
 
 /// Where inside its grade's window a gear's deviations lie (docs/model-choices.md §3.1).
@@ -161,12 +161,14 @@ impl ManufacturedGear {
 
     /// Eccentricity's displacement of tooth k's flank at u along the line of action, before the level.
     fn eccentric(&self, tooth: usize, u: f64) -> f64 {
-        self.eccentric_at(self.frame.tooth_angle(tooth), self.frame.turn(u))
+        eccentric_at(self.eccentric_weights(tooth, 1.0), maths::sin_cos(self.frame.turn(u)))
     }
 
-    /// `eccentric` of the tooth at `angle` on the gear, turned by `turn` from its first contact.
-    fn eccentric_at(&self, angle: f64, turn: f64) -> f64 {
-        self.eccentricity * maths::sin(angle + turn + self.eccentricity_phase)
+    /// `scale` times the eccentricity times (sin, cos) of tooth k's seat: its angle on the gear
+    /// plus the eccentricity's phase.
+    fn eccentric_weights(&self, tooth: usize, scale: f64) -> (f64, f64) {
+        let (sin, cos) = maths::sin_cos(self.frame.tooth_angle(tooth) + self.eccentricity_phase);
+        (scale * (self.eccentricity * sin), scale * (self.eccentricity * cos))
     }
 
     /// The common form's shape at u.
@@ -175,11 +177,34 @@ impl ManufacturedGear {
         self.form_weights[0] * p2 + self.form_weights[1] * p3
     }
 
-    /// What the deviation at u needs that is the same for every tooth.
-    pub fn abscissa(&self, u: f64) -> Abscissa {
+    /// What the deviation at u needs that is the same for every tooth: u less the reference
+    /// circle's u, the common form's shape there less at the reference circle, the spline
+    /// interval (of the first tooth's roughness points) and the fraction of it, and (sin, cos)
+    /// of the turn from a tooth's first contact.
+    #[inline]
+    fn at_u(&self, u: f64) -> (f64, f64, (usize, f64), (f64, f64)) {
         let u0 = self.frame.reference_u;
         let points = self.teeth.first().map_or(2, |t| t.roughness.len());
-        Abscissa { u, arm: u - u0, shape: self.shape(u) - self.shape(u0), spline: SplinePoint::at(points, u), turn: self.frame.turn(u) }
+        (u - u0, self.shape(u) - self.shape(u0), spline_interval(points, u), maths::sin_cos(self.frame.turn(u)))
+    }
+
+    /// `at_u` of every u, in columns.
+    fn abscissae(&self, u: &[f64]) -> Abscissae {
+        let mut a = Abscissae { points: self.teeth.first().map_or(2, |t| t.roughness.len()), ..Abscissae::default() };
+        for (n, &u) in u.iter().enumerate() {
+            let (arm, shape, (i, f), (sin, cos)) = self.at_u(u);
+            match a.runs.last_mut() {
+                Some(run) if run.0 == i => run.2 = n + 1,
+                _ => a.runs.push((i, n, n + 1)),
+            }
+            a.u.push(u);
+            a.arm.push(arm);
+            a.shape.push(shape);
+            a.f.push(f);
+            a.sin.push(sin);
+            a.cos.push(cos);
+        }
+        a
     }
 
     /// Tooth k's terms that do not depend on u; with its position for the deviation, without
@@ -189,31 +214,60 @@ impl ManufacturedGear {
         let u0 = self.frame.reference_u;
         ToothTerms {
             tooth,
-            angle: self.frame.tooth_angle(tooth),
+            slope: t.slope / EVALUATION_RANGE,
             form: t.form * self.form_norm,
+            eccentric: self.eccentric_weights(tooth, 1.0),
             rough0: spline_at(&t.roughness, &t.curvature, u0),
             ecc0: self.eccentric(tooth, u0),
-            position: position.then(|| maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth)),
+            // The profile trace's position is -0.0, which leaves every sum as it is (+0.0 would
+            // turn a -0.0 profile into +0.0).
+            position: if position { maths::cos(self.frame.pressure_angle) * self.cumulative_pitch(tooth) } else { -0.0 },
         }
     }
 
-    /// The one formula of a tooth's deviation (docs/model.md §3.1): slope, common form and
-    /// roughness, and the eccentricity, each relative to the reference circle, times the level;
-    /// then the position.
+    /// The one formula of a tooth's deviation (docs/model.md §3.1): slope, common form, roughness
+    /// and eccentricity, each relative to the reference circle (so exactly zero there: the
+    /// same operations on the same numbers at u0), times the level; then the position. The
+    /// tooth's spline piece at u and `at_u`'s parts given.
     #[inline(always)]
-    fn value(&self, k: &ToothTerms, a: &Abscissa) -> f64 {
+    fn value(&self, k: &ToothTerms, piece: &SplinePiece, arm: f64, shape: f64, f: f64, turn: (f64, f64)) -> f64 {
+        let slope = k.slope * arm;
+        let form = k.form * shape;
+        let rough = self.roughness * (piece.at(f) - k.rough0);
+        let ecc = eccentric_at(k.eccentric, turn) - k.ecc0;
+        let profile = self.level * (slope + form + rough + ecc);
+        profile + k.position
+    }
+
+    /// `value` at one u.
+    fn value_at(&self, k: &ToothTerms, u: f64) -> f64 {
         let t = &self.teeth[k.tooth];
+        let (arm, shape, (i, f), turn) = self.at_u(u);
         // A tooth whose roughness was given other points than the first tooth's (the fields are
         // public) finds u among its own.
-        let spline = if a.spline.points() == t.roughness.len() { a.spline } else { SplinePoint::at(t.roughness.len(), a.u) };
-        let slope = t.slope * a.arm / EVALUATION_RANGE;
-        let form = k.form * a.shape;
-        let rough = self.roughness * (spline.eval(&t.roughness, &t.curvature) - k.rough0);
-        let ecc = self.eccentric_at(k.angle, a.turn) - k.ecc0;
-        let profile = self.level * (slope + form + rough + ecc);
-        match k.position {
-            Some(p) => profile + p,
-            None => profile,
+        let (i, f) = if t.roughness.len() == self.teeth[0].roughness.len() { (i, f) } else { spline_interval(t.roughness.len(), u) };
+        self.value(k, &SplinePiece::of(&t.roughness, &t.curvature, i), arm, shape, f, turn)
+    }
+
+    /// `value` of tooth k at every abscissa, into `out`: one spline piece per interval, and a
+    /// loop over the columns the compiler can put in vector lanes (each lane's operations are
+    /// the scalar ones: the same bits as `value_at`).
+    fn values_into(&self, k: &ToothTerms, a: &Abscissae, out: &mut [f64]) {
+        let t = &self.teeth[k.tooth];
+        if t.roughness.len() != a.points {
+            for (o, &u) in out.iter_mut().zip(&a.u) {
+                *o = self.value_at(k, u);
+            }
+            return;
+        }
+        for &(i, start, end) in &a.runs {
+            let piece = SplinePiece::of(&t.roughness, &t.curvature, i);
+            let r = start..end;
+            let columns =
+                a.arm[r.clone()].iter().zip(&a.shape[r.clone()]).zip(&a.f[r.clone()]).zip(a.sin[r.clone()].iter().zip(&a.cos[r.clone()]));
+            for (o, (((&arm, &shape), &f), (&sin, &cos))) in out[r].iter_mut().zip(columns) {
+                *o = self.value(k, &piece, arm, shape, f, (sin, cos));
+            }
         }
     }
 
@@ -227,7 +281,7 @@ impl ManufacturedGear {
     /// once.
     pub fn profile_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
         let k = self.terms(tooth, false);
-        move |u| self.value(&k, &self.abscissa(u))
+        move |u| self.value_at(&k, u)
     }
 
     /// Cumulative pitch deviation of tooth k: its flank's position at the reference circle,
@@ -246,7 +300,7 @@ impl ManufacturedGear {
     /// of the tooth samples it).
     pub fn deviation_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
         let k = self.terms(tooth, true);
-        move |u| self.value(&k, &self.abscissa(u))
+        move |u| self.value_at(&k, u)
     }
 
     /// Every tooth's `deviation` at each of `u`: the parts common to the teeth once per u, each
@@ -280,33 +334,34 @@ impl ManufacturedGear {
     }
 }
 
-/// What a tooth's deviation at u needs of u alone: computed once per u where every tooth of a
-/// gear is sampled at the same u.
-#[derive(Clone, Copy, Debug)]
-pub struct Abscissa {
-    u: f64,
-    /// u less the reference circle's u.
-    arm: f64,
-    /// The common form's shape at u less at the reference circle.
-    shape: f64,
-    spline: SplinePoint,
-    /// The gear's turn from a tooth's first contact to u, rad.
-    turn: f64,
+/// `at_u` of a set of u in columns, for every tooth of a gear, and the runs of consecutive u in
+/// one spline interval: (interval, first, one past the last).
+#[derive(Default)]
+struct Abscissae {
+    points: usize,
+    u: Vec<f64>,
+    arm: Vec<f64>,
+    shape: Vec<f64>,
+    f: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    runs: Vec<(usize, usize, usize)>,
 }
 
 /// What a tooth's deviation needs of the tooth alone.
 #[derive(Clone, Copy, Debug)]
 struct ToothTerms {
     tooth: usize,
-    /// The tooth's angle on the gear, rad.
-    angle: f64,
-    /// Its form amplitude times the shape's norm.
+    /// Its slope per u, and its form amplitude times the shape's norm.
+    slope: f64,
     form: f64,
+    /// `eccentric_weights` of the tooth.
+    eccentric: (f64, f64),
     /// Its roughness and eccentricity terms at the reference circle.
     rough0: f64,
     ecc0: f64,
-    /// Its position along the line of action (None: the profile trace alone).
-    position: Option<f64>,
+    /// Its position along the line of action (-0.0: the profile trace alone).
+    position: f64,
 }
 
 /// A gear's deviations with every tooth's terms computed once, as the inspection samples them.
@@ -326,12 +381,29 @@ impl Sampler for Deviations<'_> {
         self.teeth.len()
     }
     fn deviation(&self, tooth: usize, u: f64) -> f64 {
-        self.gear.value(&self.teeth[tooth], &self.gear.abscissa(u))
+        self.gear.value_at(&self.teeth[tooth], u)
     }
     fn sample(&self, u: &[f64]) -> Vec<Vec<f64>> {
-        let at: Vec<Abscissa> = u.iter().map(|&u| self.gear.abscissa(u)).collect();
-        self.teeth.iter().map(|k| at.iter().map(|a| self.gear.value(k, a)).collect()).collect()
+        let a = self.gear.abscissae(u);
+        self.teeth
+            .iter()
+            .map(|k| {
+                let mut out = vec![0.0; u.len()];
+                self.gear.values_into(k, &a, &mut out);
+                out
+            })
+            .collect()
     }
+}
+
+/// The eccentricity's displacement of a tooth turned from its first contact by the angle whose
+/// (sin, cos) is `turn`: `weights` (`eccentric_weights`) are the amplitude times (sin, cos) of
+/// the tooth's seat, so this is the amplitude times sin(seat + turn) by angle addition. A table
+/// of every tooth then takes a sine and a cosine per node and per tooth, not a sine per node of
+/// each tooth (since 0.7.0; before, the sine of the sum, which differs in the last bits).
+#[inline(always)]
+fn eccentric_at(weights: (f64, f64), turn: (f64, f64)) -> f64 {
+    weights.0 * turn.1 + weights.1 * turn.0
 }
 
 /// The levels at which a gear inspected as `unit` at level 1 has every element within `tol` and

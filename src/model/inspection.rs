@@ -224,16 +224,51 @@ impl TracePoints {
     /// these points.
     fn profile_elements(&self, y: &[f64]) -> (f64, f64, f64) {
         debug_assert_eq!(y.len(), TRACE_POINTS);
-        let mean_y = y.iter().sum::<f64>() / TRACE_POINTS as f64;
-        let sxy = self.du.iter().zip(y).fold(0.0, |s, (dx, yi)| s + dx * (yi - mean_y));
+        let mean_y = lanes(y, &self.du, |y, _| y, Sum).0 / TRACE_POINTS as f64;
+        let sxy = lanes(y, &self.du, |y, du| du * (y - mean_y), Sum).0;
         let b = sxy / self.sxx;
-        let range = |v: &mut dyn Iterator<Item = f64>| {
-            let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
-            hi - lo
-        };
-        let total = range(&mut y.iter().copied());
-        let form = range(&mut y.iter().zip(&self.u).map(|(yi, u)| yi - b * u));
-        (total, form, b * EVALUATION_RANGE)
+        let total = lanes(y, &self.u, |y, _| y, Range);
+        let form = lanes(y, &self.u, |y, u| y - b * u, Range);
+        (total.1 - total.0, form.1 - form.0, b * EVALUATION_RANGE)
+    }
+}
+
+/// What `lanes` folds: a sum, or the extremes.
+#[derive(Clone, Copy)]
+enum Fold {
+    Sum,
+    Range,
+}
+use Fold::{Range, Sum};
+
+/// `g(a[i], b[i])` folded over i in four interleaved lanes, for four operations in flight rather
+/// than one: (the sum, 0) or (the smallest, the largest). The lanes' sums are added pairwise at
+/// the end (since 0.7.0; before, one running sum, which differs in the last bits); f64::max
+/// and min are exact, commutative and associative (a NaN is passed over), so the extremes are a
+/// single pass's, bit for bit.
+#[inline(always)]
+fn lanes(a: &[f64], b: &[f64], g: impl Fn(f64, f64) -> f64, fold: Fold) -> (f64, f64) {
+    let (mut lo, mut hi) = match fold {
+        Sum => ([0.0; 4], [0.0; 4]),
+        Range => ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]),
+    };
+    let mut step = |l: usize, x: f64| match fold {
+        Sum => lo[l] += x,
+        Range => (lo[l], hi[l]) = (lo[l].min(x), hi[l].max(x)),
+    };
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            step(l, g(x[l], y[l]));
+        }
+    }
+    for (l, (&x, &y)) in ra.iter().zip(rb).enumerate() {
+        step(l, g(x, y));
+    }
+    match fold {
+        Sum => ((lo[0] + lo[1]) + (lo[2] + lo[3]), 0.0),
+        Range => (lo.into_iter().fold(f64::INFINITY, f64::min), hi.into_iter().fold(f64::NEG_INFINITY, f64::max)),
     }
 }
 
@@ -272,7 +307,7 @@ pub fn inspect_sampled(frame: &FlankFrame, gear: &impl Sampler, runout: Option<&
         .collect();
     let max = |f: &dyn Fn(&ToothInspection) -> f64| tooth.iter().map(f).fold(0.0, f64::max);
     let range = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max) - v.iter().copied().fold(f64::INFINITY, f64::min);
-    let trace = composite_trace(frame, teeth, |k, u| gear.deviation(k, u));
+    let trace = composite_trace(frame, teeth, gear);
     let composite_tooth = window_ranges(&trace, COMPOSITE_POINTS + 1).into_iter().fold(0.0, f64::max);
     GearInspection {
         profile_total: max(&|t| t.profile_total),
@@ -323,30 +358,52 @@ fn window_ranges(trace: &[f64], w: usize) -> Vec<f64> {
     (0..n).map(|i| down_hi[i].max(up_hi[i + w - 1]) - down_lo[i].min(up_lo[i + w - 1])).collect()
 }
 
-/// The largest `deviation(m, along)` over the teeth in the path at mesh travel x: tooth m entered
-/// at m x pitch and touches at `along` = (x - m pitch) / length in [0, 1]. A rigid, unloaded
-/// mesh follows the tooth (or pair) with the most material.
-pub fn leading(x: f64, pitch: f64, length: f64, deviation: impl Fn(i64, f64) -> f64) -> f64 {
-    let first = ((x - length) / pitch).ceil() as i64;
-    let last = (x / pitch).floor() as i64;
-    (first..=last).map(|m| deviation(m, ((x - m as f64 * pitch) / length).clamp(0.0, 1.0))).fold(f64::NEG_INFINITY, f64::max)
+/// The travels at which a mesh sampled `per` times a base pitch meets a tooth inside a path of
+/// `length`, as fractions of the path: j pitch / per / length for j = 0, 1, ... up to 1.
+pub fn path_samples(pitch: f64, length: f64, per: usize) -> Vec<f64> {
+    (0..).map(|j| pitch * j as f64 / per as f64 / length).take_while(|&a| a <= 1.0).collect()
+}
+
+/// The tooth of a gear of `teeth` teeth that entered the mesh `m` base pitches after tooth 0, for
+/// m from `-back` on (`count` of them): m mod teeth, by one division each, once.
+pub fn teeth_by_pitch(teeth: usize, back: usize, count: usize) -> Vec<usize> {
+    (0..count).map(|i| (i as i64 - back as i64).rem_euclid(teeth as i64) as usize).collect()
+}
+
+/// A rigid, unloaded mesh follows the tooth (or pair) in the path with the most material. Over
+/// `pitches` base pitches sampled `per` times each: at sample i = p per + r the teeth in the path
+/// are tooth p at travel r (in samples), p - 1 at r + per, ..., while the travel is below
+/// `reach` (the count of `path_samples`); `value(back, travel)` is the deviation of tooth
+/// p - back there. The largest at every sample (since 0.7.0 the travels are these shared
+/// samples; before, each sample's travel less each tooth's entry, which differs in the last bits).
+pub fn leading(pitches: usize, per: usize, reach: usize, value: impl Fn(usize, usize, usize) -> f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(pitches * per);
+    for p in 0..pitches {
+        for r in 0..per {
+            let (mut lead, mut back, mut j) = (f64::NEG_INFINITY, 0, r);
+            while j < reach {
+                lead = lead.max(value(p, back, j));
+                (back, j) = (back + 1, j + per);
+            }
+            out.push(lead);
+        }
+    }
+    out
 }
 
 /// Transmission error of the gear against a perfect master of the same path of contact, over
-/// one revolution, tangential at the reference circle.
-fn composite_trace(frame: &FlankFrame, teeth: usize, deviation: impl Fn(usize, f64) -> f64) -> Vec<f64> {
+/// one revolution, tangential at the reference circle (`leading` over every tooth, each sampled
+/// once at every travel).
+fn composite_trace(frame: &FlankFrame, teeth: usize, gear: &impl Sampler) -> Vec<f64> {
+    let per = COMPOSITE_POINTS;
     let pb = 2.0 * PI * frame.base_radius / teeth as f64;
     let cos = maths::cos(frame.pressure_angle);
-    (0..teeth * COMPOSITE_POINTS)
-        .map(|i| {
-            let x = pb * i as f64 / COMPOSITE_POINTS as f64;
-            let lead = leading(x, pb, frame.length, |m, along| {
-                let u = if frame.sense > 0.0 { along } else { 1.0 - along };
-                deviation(m.rem_euclid(teeth as i64) as usize, u)
-            });
-            lead / cos
-        })
-        .collect()
+    let along = path_samples(pb, frame.length, per);
+    let u: Vec<f64> = along.iter().map(|&a| if frame.sense > 0.0 { a } else { 1.0 - a }).collect();
+    let at = gear.sample(&u);
+    let back = along.len() / per + 1;
+    let tooth = teeth_by_pitch(teeth, back, teeth + back);
+    leading(teeth, per, along.len(), |p, b, j| at[tooth[p + back - b]][j]).into_iter().map(|lead| lead / cos).collect()
 }
 
 #[cfg(test)]

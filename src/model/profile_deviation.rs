@@ -83,50 +83,41 @@ pub fn natural_spline_curvature(y: &[f64]) -> Vec<f64> {
 /// A natural cubic spline through equally spaced `values` over u in [0, 1] (second derivatives
 /// `curvature`, per node spacing squared), or straight lines between them with `curvature` empty.
 pub fn spline_at(values: &[f64], curvature: &[f64], u: f64) -> f64 {
-    SplinePoint::at(values.len(), u).eval(values, curvature)
+    let (i, f) = spline_interval(values.len(), u);
+    SplinePiece::of(values, curvature, i).at(f)
 }
 
-/// Where u falls among `points` equally spaced spline points, and the weights of the interval's
-/// ends there: what `spline_at` needs of u, computed once where many splines on the same points
-/// are evaluated at the same u (every tooth of a gear, at the tables' nodes).
+/// The interval among `points` equally spaced spline points over u in [0, 1] that u falls in,
+/// and u's fraction of it (u clamped to [0, 1]).
+#[inline]
+pub fn spline_interval(points: usize, u: f64) -> (usize, f64) {
+    let x = u.clamp(0.0, 1.0) * (points - 1) as f64;
+    // Through i64: the same whole number as through usize (x lies in [0, n - 1], a NaN gives 0),
+    // for fewer instructions each way.
+    let i = (x as i64).min(points as i64 - 2);
+    (i as usize, x - i as f64)
+}
+
+/// One interval of the spline as a cubic in the fraction f of the interval: y0 + (y1 - y0) f - f (1 - f) ((2 - f) m0 + (1 + f) m1) / 6 multiplied out. Found once per
+/// interval where a tooth is sampled at many u (since 0.7.0; before, that product at each u).
 #[derive(Clone, Copy, Debug)]
-pub struct SplinePoint {
-    points: usize,
-    i: usize,
-    f: f64,
-    /// f (1 - f) / 6, 2 - f and 1 + f: the curvature's weights.
-    bend: f64,
-    lower: f64,
-    upper: f64,
-}
+pub struct SplinePiece([f64; 4]);
 
-impl SplinePoint {
-    pub fn at(points: usize, u: f64) -> Self {
-        let x = u.clamp(0.0, 1.0) * (points - 1) as f64;
-        // Through i64: the same whole number as through usize (x lies in [0, n - 1], a NaN gives 0),
-        // for fewer instructions each way.
-        let i = (x as i64).min(points as i64 - 2);
-        let f = x - i as f64;
-        SplinePoint { points, i: i as usize, f, bend: f * (1.0 - f) / 6.0, lower: 2.0 - f, upper: 1.0 + f }
-    }
-
-    /// The spline through `values` (as many as this point was found among) at this point.
-    #[inline]
-    pub fn eval(&self, values: &[f64], curvature: &[f64]) -> f64 {
-        debug_assert_eq!(values.len(), self.points);
-        let (i, f) = (self.i, self.f);
+impl SplinePiece {
+    pub fn of(values: &[f64], curvature: &[f64], i: usize) -> Self {
         let (y0, y1) = (values[i], values[i + 1]);
-        let linear = y0 + (y1 - y0) * f;
         if curvature.is_empty() {
-            return linear;
+            return SplinePiece([y0, y1 - y0, 0.0, 0.0]);
         }
         let (m0, m1) = (curvature[i], curvature[i + 1]);
-        linear - self.bend * (self.lower * m0 + self.upper * m1)
+        SplinePiece([y0, y1 - y0 - (2.0 * m0 + m1) / 6.0, m0 / 2.0, (m1 - m0) / 6.0])
     }
 
-    /// The number of spline points this point was found among.
-    pub fn points(&self) -> usize {
-        self.points
+    /// The piece at f, by Estrin's scheme: two products deep rather than Horner's three.
+    #[inline(always)]
+    pub fn at(&self, f: f64) -> f64 {
+        let c = &self.0;
+        (c[0] + c[1] * f) + (f * f) * (c[2] + c[3] * f)
     }
 }
 
@@ -305,17 +296,21 @@ impl ProfileDeviations {
     /// action, sampled `per_pitch` times a base pitch: at each mesh travel the pair in the path
     /// with the most material leads (the tables the mesh uses).
     pub fn unloaded_transmission_error(&self, geo: &Geometry, per_pitch: usize) -> Vec<f64> {
-        let (zp, zg) = (self.pinion_tables.len() as i64, self.gear_tables.len() as i64);
-        let hunt = zp / gcd(zp, zg) * zg;
-        let pb = geo.base_pitch;
-        (0..hunt as usize * per_pitch)
-            .map(|i| {
-                let x = pb * i as f64 / per_pitch as f64;
-                inspection::leading(x, pb, geo.length, |m, along| {
-                    self.pair_error(m.rem_euclid(zp) as usize, along, m.rem_euclid(zg) as usize, 1.0 - along)
-                })
-            })
-            .collect()
+        let (zp, zg) = (self.pinion_tables.len(), self.gear_tables.len());
+        let hunt = zp / gcd(zp as i64, zg as i64) as usize * zg;
+        let along = inspection::path_samples(geo.base_pitch, geo.length, per_pitch);
+        // Every tooth's table at every travel, once: the pinion's at along, the gear's at 1 - along.
+        let at = |tables: &[UniformTable], gear: bool| -> Vec<Vec<f64>> {
+            tables
+                .iter()
+                .map(|t| along.iter().map(|&a| if self.enabled { t.eval(if gear { 1.0 - a } else { a }) } else { 0.0 }).collect())
+                .collect()
+        };
+        let (p, g) = (at(&self.pinion_tables, false), at(&self.gear_tables, true));
+        let back = along.len() / per_pitch + 1;
+        let (jp, kg) = (inspection::teeth_by_pitch(zp, back, hunt + back), inspection::teeth_by_pitch(zg, back, hunt + back));
+        // pair_error's sum (zero with the deviations off, as there).
+        inspection::leading(hunt, per_pitch, along.len(), |m, b, j| p[jp[m + back - b]][j] + g[kg[m + back - b]][j])
     }
 
     /// The pair's kinematic error at the mesh's scale, m: the standard deviation over the hunting
@@ -328,11 +323,13 @@ impl ProfileDeviations {
         let n = te.len();
         let mut window: f64 = (0..PER_PITCH).map(|j| te[j]).sum();
         let mut dev = Vec::with_capacity(n);
+        // i + k mod n, for k below n, without a division.
+        let wrap = |i: usize| if i >= n { i - n } else { i };
         for i in 0..n {
             // Centred running mean over one base pitch, cyclic over the hunting cycle.
-            let centre = te[(i + PER_PITCH / 2) % n];
+            let centre = te[wrap(i + PER_PITCH / 2)];
             dev.push(centre - window / PER_PITCH as f64);
-            window += te[(i + PER_PITCH) % n] - te[i];
+            window += te[wrap(i + PER_PITCH)] - te[i];
         }
         let mean = dev.iter().sum::<f64>() / n as f64;
         (dev.iter().map(|d| maths::powi(d - mean, 2)).sum::<f64>() / n as f64).sqrt()

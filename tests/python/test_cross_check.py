@@ -123,22 +123,20 @@ def test_earlier_releases_references_are_reproduced_with_their_solver_settings(t
     # 0.1.0 stepped at second order with 2.5 us: its settings (xc.LEGACY: that step and order,
     # the paper's profile model, the point-value average, every event split) give its references
     # back, so a regression suite pinned to it keeps passing. Up to 0.4.0 byte for byte; 0.5.0's
-    # own maths (src/maths.rs) moved the last bits, so now to LEGACY_TOLERANCE. 0.5.0's own, with
-    # every event split (solver.event_tolerance = 0), byte for byte.
+    # own maths (src/maths.rs) and 0.7.0's build of the drawn gears' tables each moved the last
+    # bits, so now every release's to LEGACY_TOLERANCE.
     fresh = xc.legacy_reference(case, release, tmp_path)
     committed = xc.REFERENCE_DIR / release / f"{case}_ref.csv"
     share, name = xc.largest_deviation(committed, fresh)
     assert share < xc.LEGACY_TOLERANCE, f"{case}: {release}'s reference is no longer reproduced with {xc.LEGACY[release]}: {name} off by {share:.2e} of its scale"
     assert xc.validate(fresh, committed) is None
-    if release == "0.5.0":
-        assert filecmp.cmp(fresh, committed, shallow=False), f"{case}: 0.5.0's reference is no longer reproduced byte for byte"
-    # And the current default is another trajectory: the settings are what reproduces them. The
-    # linear law has no contact events, so where a release's one setting is to split every
-    # event found (0.4.0, 0.5.0), its linear case is the default's, as that release's maths
-    # left it.
+    # And where a release's settings are not the defaults, the current default is another
+    # trajectory: the settings are what reproduces them. The linear law has no contact events,
+    # so where a release's one setting is to split every event found (0.4.0, 0.5.0), its linear
+    # case is the default's, as that release's maths left it; 0.6.0's settings are the defaults.
     default = xc.largest_deviation(committed, case_dir(tree[0], case) / f"{case}_ref.csv")[0]
-    if xc.LEGACY[release] == xc.EVERY_EVENT and "Linear" in case:
-        assert default < xc.LEGACY_TOLERANCE, f"{case}: the default no longer gives {release}'s linear case ({default:.2e})"
+    if xc.LEGACY[release] == {} or (xc.LEGACY[release] == xc.EVERY_EVENT and "Linear" in case):
+        assert default < xc.LEGACY_TOLERANCE, f"{case}: the default no longer gives {release}'s case ({default:.2e})"
     else:
         assert default > 1e3 * xc.LEGACY_TOLERANCE
 

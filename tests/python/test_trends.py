@@ -21,8 +21,8 @@ VARIANTS = [("linear", "paper"), ("unilateral", "paper"), ("unilateral", "as_man
 
 # Measured with 0.4.0 under the unilateral law (6 seeds; 12 for the grade comparison), with the
 # command `.venv/bin/python -m pytest tests/python/test_trends.py -k unilateral --runxfail`.
-# 0.6.0 gives these figures to within a unit of their last digit, except set A's kurtosis as
-# manufactured, whose figures are 0.6.0's.
+# 0.7.0 gives these figures to within a unit of their last digit, except set A's kurtosis as
+# manufactured, whose figures are 0.7.0's (0.6.0 gave 4.57, 5.355, 5.347).
 DEFAULT_FAILS = {
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-paper-A-kurtosis]":
         "set A median kurtosis H, F3, F5 = 4.35, 4.44, 4.33: the DIN 10 pair rattles at 10 N m and corner "
@@ -34,7 +34,7 @@ DEFAULT_FAILS = {
     # Gears as manufactured (the default): the pitch deviations give some healthy pairs a
     # once-per-revolution impulse of their own, and some pairs mask the fault at every size.
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-A-kurtosis]":
-        "set A median kurtosis H, F3, F5 = 4.57, 5.355, 5.347: F3 rises, F5 no further (contact fraction 0.35-0.62: the pair rattles)",
+        "set A median kurtosis H, F3, F5 = 4.58, 5.360, 5.347: F3 rises, F5 no further (contact fraction 0.35-0.62: the pair rattles)",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-A-rms]":
         "set A median RMS H, F3, F5 = 650, 693, 688 m/s2: F3 rises, F5 no further",
     "test_medians_rise_from_healthy_through_f3_and_f5[unilateral-as_manufactured-B-kurtosis]":
