@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 
 use super::gear_flanks::{FlankFrame, EVALUATION_RANGE};
 use super::inspection::{self, GearInspection, Sampler};
-use super::profile_deviation::{natural_spline_curvature, spline_at, spline_interval, SplinePiece, UniformStream};
+use super::profile_deviation::{spline_at, spline_interval, NaturalSpline, SplinePiece, UniformStream};
 use super::tolerances::FlankTolerances;
 
 /// Where inside its grade's window a gear's deviations lie (docs/model-choices.md §3.1).
@@ -108,13 +108,14 @@ impl ManufacturedGear {
             scatter = 0.0;
         }
         let spread = 3f64.sqrt() * s.scatter;
+        let spline = NaturalSpline::new(s.roughness_points);
         let teeth = (0..frame.teeth)
             .map(|_| {
                 let slope = slope + spread * tol.profile_slope * (2.0 * rng.uniform() - 1.0);
                 let form = form + spread * tol.profile_form * (2.0 * rng.uniform() - 1.0);
                 let position = scatter * (2.0 * rng.uniform() - 1.0);
                 let roughness: Vec<f64> = (0..s.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.uniform() - 1.0)).collect();
-                let curvature = if s.spline { natural_spline_curvature(&roughness) } else { vec![] };
+                let curvature = if s.spline { spline.curvature(&roughness) } else { vec![] };
                 ManufacturedTooth { slope, form, position, roughness, curvature }
             })
             .collect();
@@ -383,16 +384,13 @@ impl Sampler for Deviations<'_> {
     fn deviation(&self, tooth: usize, u: f64) -> f64 {
         self.gear.value_at(&self.teeth[tooth], u)
     }
-    fn sample(&self, u: &[f64]) -> Vec<Vec<f64>> {
+    fn sample_each(&self, u: &[f64], each: &mut dyn FnMut(usize, &[f64])) {
         let a = self.gear.abscissae(u);
-        self.teeth
-            .iter()
-            .map(|k| {
-                let mut out = vec![0.0; u.len()];
-                self.gear.values_into(k, &a, &mut out);
-                out
-            })
-            .collect()
+        let mut row = vec![0.0; u.len()];
+        for (tooth, k) in self.teeth.iter().enumerate() {
+            self.gear.values_into(k, &a, &mut row);
+            each(tooth, &row);
+        }
     }
 }
 

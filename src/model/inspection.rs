@@ -183,10 +183,24 @@ fn trace_u(i: usize) -> f64 {
 pub trait Sampler {
     fn teeth(&self) -> usize;
     fn deviation(&self, tooth: usize, u: f64) -> f64;
-    /// Every tooth's `deviation` at each of `u`, the same values: a model whose deviation has
-    /// parts common to its teeth computes them once per u here (the profile traces).
+    /// Every tooth's `deviation` at each of `u`, the same values, handed to `each` tooth by
+    /// tooth in one buffer: a model whose deviation has parts common to its teeth computes them
+    /// once per u here (the profile traces).
+    fn sample_each(&self, u: &[f64], each: &mut dyn FnMut(usize, &[f64])) {
+        let mut row = vec![0.0; u.len()];
+        for k in 0..self.teeth() {
+            for (r, &u) in row.iter_mut().zip(u) {
+                *r = self.deviation(k, u);
+            }
+            each(k, &row);
+        }
+    }
+
+    /// `sample_each`, every tooth's row kept.
     fn sample(&self, u: &[f64]) -> Vec<Vec<f64>> {
-        (0..self.teeth()).map(|k| u.iter().map(|&u| self.deviation(k, u)).collect()).collect()
+        let mut rows = Vec::with_capacity(self.teeth());
+        self.sample_each(u, &mut |_, row| rows.push(row.to_vec()));
+        rows
     }
 }
 
@@ -291,20 +305,18 @@ pub fn inspect_sampled(frame: &FlankFrame, gear: &impl Sampler, runout: Option<&
     let cos = maths::cos(frame.pressure_angle);
     let pitch: Vec<f64> = (0..teeth).map(|k| gear.deviation(k, frame.reference_u) / cos).collect();
     let points = TracePoints::new();
-    let traces = gear.sample(&points.u);
-    let tooth: Vec<ToothInspection> = (0..teeth)
-        .map(|k| {
-            let (total, form, slope) = points.profile_elements(&traces[k]);
-            let prev = pitch[(k + teeth - 1) % teeth];
-            ToothInspection {
-                profile_total: total,
-                profile_form: form,
-                profile_slope: slope,
-                cumulative_pitch: pitch[k],
-                single_pitch: pitch[k] - prev,
-            }
-        })
-        .collect();
+    let mut tooth: Vec<ToothInspection> = Vec::with_capacity(teeth);
+    gear.sample_each(&points.u, &mut |k, trace| {
+        let (total, form, slope) = points.profile_elements(trace);
+        let prev = pitch[(k + teeth - 1) % teeth];
+        tooth.push(ToothInspection {
+            profile_total: total,
+            profile_form: form,
+            profile_slope: slope,
+            cumulative_pitch: pitch[k],
+            single_pitch: pitch[k] - prev,
+        });
+    });
     let max = |f: &dyn Fn(&ToothInspection) -> f64| tooth.iter().map(f).fold(0.0, f64::max);
     let range = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max) - v.iter().copied().fold(f64::INFINITY, f64::min);
     let trace = composite_trace(frame, teeth, gear);

@@ -58,26 +58,52 @@ pub struct ToothProfile {
 /// spaced values: the tridiagonal system `m[i-1] + 4 m[i] + m[i+1] = 6 (y[i+1] - 2 y[i] + y[i-1])`
 /// with m = 0 at both ends, solved by the Thomas algorithm.
 pub fn natural_spline_curvature(y: &[f64]) -> Vec<f64> {
-    let n = y.len();
-    let mut m = vec![0.0; n];
-    if n < 3 {
-        return m;
+    NaturalSpline::new(y.len()).curvature(y)
+}
+
+/// The Thomas algorithm's elimination for `natural_spline_curvature` of `n` values: it depends
+/// on n alone, so a gear's teeth, whose roughness has the same number of points, share it.
+pub struct NaturalSpline {
+    n: usize,
+    /// The eliminated system's diagonal and its reciprocal, per inner point.
+    diag: Vec<f64>,
+    c: Vec<f64>,
+}
+
+impl NaturalSpline {
+    pub fn new(n: usize) -> Self {
+        let inner = n.saturating_sub(2);
+        let (mut diag, mut c) = (Vec::with_capacity(inner), Vec::with_capacity(inner));
+        for k in 0..inner {
+            let d = if k == 0 { 4.0 } else { 4.0 - c[k - 1] };
+            diag.push(d);
+            c.push(1.0 / d);
+        }
+        NaturalSpline { n, diag, c }
     }
-    let inner = n - 2;
-    let mut c = vec![0.0; inner];
-    let mut d = vec![0.0; inner];
-    for k in 0..inner {
-        let i = k + 1;
-        let rhs = 6.0 * (y[i + 1] - 2.0 * y[i] + y[i - 1]);
-        let (sub, diag) = if k == 0 { (0.0, 4.0) } else { (1.0, 4.0 - c[k - 1]) };
-        c[k] = 1.0 / diag;
-        d[k] = (rhs - sub * if k == 0 { 0.0 } else { d[k - 1] }) / diag;
+
+    /// `natural_spline_curvature` of `y`, which has this spline's n values.
+    pub fn curvature(&self, y: &[f64]) -> Vec<f64> {
+        assert_eq!(y.len(), self.n, "a spline of {} points", self.n);
+        let n = self.n;
+        let mut m = vec![0.0; n];
+        if n < 3 {
+            return m;
+        }
+        let inner = n - 2;
+        let mut d = vec![0.0; inner];
+        for k in 0..inner {
+            let i = k + 1;
+            let rhs = 6.0 * (y[i + 1] - 2.0 * y[i] + y[i - 1]);
+            let sub = if k == 0 { 0.0 } else { 1.0 };
+            d[k] = (rhs - sub * if k == 0 { 0.0 } else { d[k - 1] }) / self.diag[k];
+        }
+        for k in (0..inner).rev() {
+            let next = if k + 1 < inner { m[k + 2] } else { 0.0 };
+            m[k + 1] = d[k] - self.c[k] * next;
+        }
+        m
     }
-    for k in (0..inner).rev() {
-        let next = if k + 1 < inner { m[k + 2] } else { 0.0 };
-        m[k + 1] = d[k] - c[k] * next;
-    }
-    m
 }
 
 /// A natural cubic spline through equally spaced `values` over u in [0, 1] (second derivatives
@@ -173,6 +199,7 @@ pub fn table_points(roughness_points: usize) -> usize {
 
 /// The paper's draw of one gear (docs/model.md §3), from the pair's stream.
 fn draw_paper(p: &Parameters, g: &GearParameters, nom: GradeTolerances, rng: &mut UniformStream) -> Vec<ToothProfile> {
+    let spline = NaturalSpline::new(p.roughness_points as usize);
     (0..g.teeth)
         .map(|_| {
             let f_ha = rng.around(nom.f_ha, p.profile_scatter);
@@ -180,7 +207,7 @@ fn draw_paper(p: &Parameters, g: &GearParameters, nom: GradeTolerances, rng: &mu
             let cycles = rng.around(g.profile_cycles, p.profile_scatter);
             let phase = -PI + 2.0 * PI * rng.uniform();
             let roughness: Vec<f64> = (0..p.roughness_points).map(|_| 3f64.sqrt() * (2.0 * rng.uniform() - 1.0)).collect();
-            let curvature = if p.roughness_spline { natural_spline_curvature(&roughness) } else { vec![] };
+            let curvature = if p.roughness_spline { spline.curvature(&roughness) } else { vec![] };
             ToothProfile { f_ha, f_f, cycles, phase, err: nom.err, roughness, curvature }
         })
         .collect()
