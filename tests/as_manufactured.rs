@@ -75,8 +75,18 @@ fn a_drawn_gears_inspection_is_its_draws_scaled_by_the_level() {
 /// bit (a measured-gear file written from the one is read back as the other).
 #[test]
 fn a_drawn_gear_sampled_at_shared_points_gives_its_pointwise_deviations() {
-    for p in [Parameters::set_a().with_seed(3), Parameters::set_b().with_grade(9).with_seed(4)] {
-        let d = ProfileDeviations::new(&p).unwrap();
+    let mut straight = Parameters::set_b().with_seed(6);
+    straight.roughness_spline = false;
+    for p in [Parameters::set_a().with_seed(3), Parameters::set_b().with_grade(9).with_seed(4), straight] {
+        let mut d = ProfileDeviations::new(&p).unwrap();
+        // A tooth whose roughness has other points than the others' (the fields are public)
+        // takes its own spline intervals: the sampled path's fallback.
+        if let GearFlanks::AsManufactured(g) = &mut d.gear {
+            let t = &mut g.teeth[2];
+            t.roughness.truncate(17);
+            t.curvature =
+                if p.roughness_spline { geardyn::model::profile_deviation::natural_spline_curvature(&t.roughness) } else { vec![] };
+        }
         for (pinion, g) in [(true, &d.pinion), (false, &d.gear)] {
             let GearFlanks::AsManufactured(g) = g else { panic!("the sets' gears are drawn as manufactured") };
             let u: Vec<f64> = (0..=200).map(|i| i as f64 / 200.0).chain([-0.1, g.frame.reference_u, 1.3]).collect();
@@ -95,6 +105,51 @@ fn a_drawn_gear_sampled_at_shared_points_gives_its_pointwise_deviations() {
                 assert_eq!(v.to_bits(), g.deviation(0, u).to_bits(), "node {i}");
             }
         }
+    }
+}
+
+/// Each term of a drawn tooth's profile against its formula written out (docs/model.md §3.1),
+/// independently of the model's arrangement of it: a gear with only its eccentricity gives
+/// e (sin(theta_k(u) + psi) - sin(theta_k(u0) + psi)) times the level, one with only a slope
+/// the line through zero at the reference circle, one with only its roughness the natural
+/// spline through the points less its value there.
+#[test]
+fn a_drawn_tooths_profile_is_its_terms_formulas() {
+    let d = ProfileDeviations::new(&Parameters::set_a().with_seed(8)).unwrap();
+    let GearFlanks::AsManufactured(drawn) = &d.gear else { panic!("drawn as manufactured") };
+    let u0 = drawn.frame.reference_u;
+    let only = |f: &dyn Fn(&mut geardyn::model::as_manufactured::ManufacturedGear)| {
+        let mut g = drawn.clone();
+        g.eccentricity = 0.0;
+        for t in &mut g.teeth {
+            (t.slope, t.form) = (0.0, 0.0);
+        }
+        g.roughness = 0.0;
+        f(&mut g);
+        g
+    };
+    let ecc = only(&|g| g.eccentricity = drawn.eccentricity);
+    let slope = only(&|g| g.teeth[5].slope = drawn.teeth[5].slope);
+    let rough = only(&|g| g.roughness = drawn.roughness);
+    let e = drawn.eccentricity * drawn.level;
+    assert!(e > 1e-7, "the drawn gear is eccentric ({e:e} m)");
+    for i in 0..=100 {
+        let u = i as f64 / 100.0;
+        for k in [0, 5, 31, 48] {
+            let by_sine = |u| maths::sin(drawn.frame.rotation(k, u) + drawn.eccentricity_phase);
+            let want = e * (by_sine(u) - by_sine(u0));
+            assert!(
+                (ecc.profile(k, u) - want).abs() <= 1e-13 * e,
+                "eccentricity, tooth {k} at u = {u}: {:e} against {want:e}",
+                ecc.profile(k, u)
+            );
+            let t = &drawn.teeth[k];
+            let spline = |u| geardyn::model::profile_deviation::spline_at(&t.roughness, &t.curvature, u);
+            let want = drawn.level * drawn.roughness * (spline(u) - spline(u0));
+            assert!((rough.profile(k, u) - want).abs() <= 1e-13 * drawn.roughness, "roughness, tooth {k} at u = {u}");
+        }
+        let want = drawn.level * drawn.teeth[5].slope * (u - u0) / EVALUATION_RANGE;
+        assert!((slope.profile(5, u) - want).abs() <= 1e-15 * drawn.teeth[5].slope.abs(), "slope at u = {u}");
     }
 }
 

@@ -162,14 +162,20 @@ impl ManufacturedGear {
 
     /// Eccentricity's displacement of tooth k's flank at u along the line of action, before the level.
     fn eccentric(&self, tooth: usize, u: f64) -> f64 {
-        eccentric_at(self.eccentric_weights(tooth, 1.0), maths::sin_cos(self.frame.turn(u)))
+        eccentric_at(self.eccentric_weights(tooth), maths::sin_cos(self.frame.turn(u)))
     }
 
-    /// `scale` times the eccentricity times (sin, cos) of tooth k's seat: its angle on the gear
-    /// plus the eccentricity's phase.
-    fn eccentric_weights(&self, tooth: usize, scale: f64) -> (f64, f64) {
+    /// The eccentricity times (sin, cos) of tooth k's seat: its angle on the gear plus the
+    /// eccentricity's phase.
+    fn eccentric_weights(&self, tooth: usize) -> (f64, f64) {
         let (sin, cos) = maths::sin_cos(self.frame.tooth_angle(tooth) + self.eccentricity_phase);
-        (scale * (self.eccentricity * sin), scale * (self.eccentricity * cos))
+        (self.eccentricity * sin, self.eccentricity * cos)
+    }
+
+    /// The number of roughness points of the gear's first tooth: the abscissae's spline
+    /// intervals are found among them.
+    fn roughness_points(&self) -> usize {
+        self.teeth.first().map_or(2, |t| t.roughness.len())
     }
 
     /// The common form's shape at u.
@@ -179,21 +185,21 @@ impl ManufacturedGear {
     }
 
     /// What the deviation at u needs that is the same for every tooth: u less the reference
-    /// circle's u, the common form's shape there less at the reference circle, the spline
-    /// interval (of the first tooth's roughness points) and the fraction of it, and (sin, cos)
-    /// of the turn from a tooth's first contact.
+    /// circle's u, the common form's shape there less at the reference circle (`shape0`, the
+    /// shape there), the spline interval among `roughness_points` and the fraction of it, and
+    /// (sin, cos) of the turn from a tooth's first contact.
     #[inline]
-    fn at_u(&self, u: f64) -> (f64, f64, (usize, f64), (f64, f64)) {
+    fn at_u(&self, u: f64, shape0: f64) -> (f64, f64, (usize, f64), (f64, f64)) {
         let u0 = self.frame.reference_u;
-        let points = self.teeth.first().map_or(2, |t| t.roughness.len());
-        (u - u0, self.shape(u) - self.shape(u0), spline_interval(points, u), maths::sin_cos(self.frame.turn(u)))
+        (u - u0, self.shape(u) - shape0, spline_interval(self.roughness_points(), u), maths::sin_cos(self.frame.turn(u)))
     }
 
     /// `at_u` of every u, in columns.
     fn abscissae(&self, u: &[f64]) -> Abscissae {
-        let mut a = Abscissae { points: self.teeth.first().map_or(2, |t| t.roughness.len()), ..Abscissae::default() };
+        let mut a = Abscissae { points: self.roughness_points(), ..Abscissae::default() };
+        let shape0 = self.shape(self.frame.reference_u);
         for (n, &u) in u.iter().enumerate() {
-            let (arm, shape, (i, f), (sin, cos)) = self.at_u(u);
+            let (arm, shape, (i, f), (sin, cos)) = self.at_u(u, shape0);
             match a.runs.last_mut() {
                 Some(run) if run.0 == i => run.2 = n + 1,
                 _ => a.runs.push((i, n, n + 1)),
@@ -217,7 +223,7 @@ impl ManufacturedGear {
             tooth,
             slope: t.slope / EVALUATION_RANGE,
             form: t.form * self.form_norm,
-            eccentric: self.eccentric_weights(tooth, 1.0),
+            eccentric: self.eccentric_weights(tooth),
             rough0: spline_at(&t.roughness, &t.curvature, u0),
             ecc0: self.eccentric(tooth, u0),
             // The profile trace's position is -0.0, which leaves every sum as it is (+0.0 would
@@ -243,10 +249,10 @@ impl ManufacturedGear {
     /// `value` at one u.
     fn value_at(&self, k: &ToothTerms, u: f64) -> f64 {
         let t = &self.teeth[k.tooth];
-        let (arm, shape, (i, f), turn) = self.at_u(u);
+        let (arm, shape, (i, f), turn) = self.at_u(u, self.shape(self.frame.reference_u));
         // A tooth whose roughness was given other points than the first tooth's (the fields are
         // public) finds u among its own.
-        let (i, f) = if t.roughness.len() == self.teeth[0].roughness.len() { (i, f) } else { spline_interval(t.roughness.len(), u) };
+        let (i, f) = if t.roughness.len() == self.roughness_points() { (i, f) } else { spline_interval(t.roughness.len(), u) };
         self.value(k, &SplinePiece::of(&t.roughness, &t.curvature, i), arm, shape, f, turn)
     }
 
@@ -297,8 +303,8 @@ impl ManufacturedGear {
         self.deviation_of(tooth)(u)
     }
 
-    /// `deviation` of tooth k as a function of u, its position computed once (the mesh's table
-    /// of the tooth samples it).
+    /// `deviation` of tooth k as a function of u, its terms computed once (`sample` gives many
+    /// teeth at the same u faster, the same values).
     pub fn deviation_of(&self, tooth: usize) -> impl Fn(f64) -> f64 + '_ {
         let k = self.terms(tooth, true);
         move |u| self.value_at(&k, u)

@@ -258,8 +258,8 @@ use Fold::{Range, Sum};
 /// `g(a[i], b[i])` folded over i in four interleaved lanes, for four operations in flight rather
 /// than one: (the sum, 0) or (the smallest, the largest). The lanes' sums are added pairwise at
 /// the end (since 0.7.0; before, one running sum, which differs in the last bits); f64::max
-/// and min are exact, commutative and associative (a NaN is passed over), so the extremes are a
-/// single pass's, bit for bit.
+/// and min are exact, commutative and associative (a NaN is passed over) up to the sign of a
+/// zero, so the extremes are a single pass's, bit for bit but for a zero's sign.
 #[inline(always)]
 fn lanes(a: &[f64], b: &[f64], g: impl Fn(f64, f64) -> f64, fold: Fold) -> (f64, f64) {
     let (mut lo, mut hi) = match fold {
@@ -337,11 +337,11 @@ pub fn inspect_sampled(frame: &FlankFrame, gear: &impl Sampler, runout: Option<&
 }
 
 /// The range (largest less smallest) of each window of `w` consecutive values from every index
-/// of a cyclic `trace`, wrapping round its end. The van Herk-Gil-Werman
-/// scheme: blocks of w, running maxima and minima from each block's start and from its end, so
-/// that each window's extremes are one comparison each instead of w. f64::max and min are exact,
-/// commutative and associative (a NaN is passed over), so these are the extremes a pass over
-/// each window gives, bit for bit.
+/// of a cyclic `trace`, wrapping round its end. The van Herk-Gil-Werman scheme: blocks of w,
+/// running maxima and minima from each block's start and from its end, so that each window's
+/// extremes are one comparison each instead of w. f64::max and min are exact, commutative and
+/// associative (a NaN is passed over) up to the sign of a zero, so these are the extremes a pass
+/// over each window gives, bit for bit but for a zero's sign (Rust leaves max(0.0, -0.0) open).
 fn window_ranges(trace: &[f64], w: usize) -> Vec<f64> {
     let n = trace.len();
     if n == 0 || w == 0 {
@@ -371,31 +371,39 @@ fn window_ranges(trace: &[f64], w: usize) -> Vec<f64> {
 }
 
 /// The travels at which a mesh sampled `per` times a base pitch meets a tooth inside a path of
-/// `length`, as fractions of the path: j pitch / per / length for j = 0, 1, ... up to 1.
+/// `length`, as fractions of the path: j pitch / per / length for j = 0, 1, ... up to 1
+/// inclusive (a tooth at either end of the path is in it).
 pub fn path_samples(pitch: f64, length: f64, per: usize) -> Vec<f64> {
+    debug_assert!(pitch > 0.0 && length.is_finite() && per > 0, "pitch {pitch}, length {length}, per {per}");
     (0..).map(|j| pitch * j as f64 / per as f64 / length).take_while(|&a| a <= 1.0).collect()
 }
 
-/// The tooth of a gear of `teeth` teeth that entered the mesh `m` base pitches after tooth 0, for
-/// m from `-back` on (`count` of them): m mod teeth, by one division each, once.
-pub fn teeth_by_pitch(teeth: usize, back: usize, count: usize) -> Vec<usize> {
-    (0..count).map(|i| (i as i64 - back as i64).rem_euclid(teeth as i64) as usize).collect()
-}
-
-/// A rigid, unloaded mesh follows the tooth (or pair) in the path with the most material. Over
-/// `pitches` base pitches sampled `per` times each: at sample i = p per + r the teeth in the path
-/// are tooth p at travel r (in samples), p - 1 at r + per, ..., while the travel is below
-/// `reach` (the count of `path_samples`); `value(back, travel)` is the deviation of tooth
-/// p - back there. The largest at every sample (since 0.7.0 the travels are these shared
-/// samples; before, each sample's travel less each tooth's entry, which differs in the last bits).
-pub fn leading(pitches: usize, per: usize, reach: usize, value: impl Fn(usize, usize, usize) -> f64) -> Vec<f64> {
+/// A rigid, unloaded mesh follows the tooth (or pair) in the path with the most material: at
+/// each of `pitches` base pitches sampled `per` times, the largest `value(teeth, j)` over the
+/// teeth in the path. At sample i = p per + r the tooth that entered p pitches after the first
+/// has travelled r samples, the one before it r + per, ..., while the travel is below `reach`
+/// (the count of `path_samples`); `teeth[g]` is that tooth's index on gear g of `counts[g]`
+/// teeth. Since 0.7.0 the travels are these shared samples, every tooth's the same; before,
+/// each sample's travel less each tooth's entry, rounded, which at a travel of a whole number of
+/// pitches could leave out the tooth entering the path.
+pub fn leading<const G: usize>(
+    pitches: usize,
+    per: usize,
+    reach: usize,
+    counts: [usize; G],
+    value: impl Fn([usize; G], usize) -> f64,
+) -> Vec<f64> {
+    // The teeth in the path at pitch p entered at p - back + 1 to p: a tooth's index of every
+    // entry from -back on, by one remainder each, once.
+    let back = reach / per.max(1) + 1;
+    let teeth = counts.map(|z| (0..pitches + back).map(|i| (i as i64 - back as i64).rem_euclid(z as i64) as usize).collect::<Vec<_>>());
     let mut out = Vec::with_capacity(pitches * per);
     for p in 0..pitches {
         for r in 0..per {
-            let (mut lead, mut back, mut j) = (f64::NEG_INFINITY, 0, r);
+            let (mut lead, mut entry, mut j) = (f64::NEG_INFINITY, p + back, r);
             while j < reach {
-                lead = lead.max(value(p, back, j));
-                (back, j) = (back + 1, j + per);
+                lead = lead.max(value(std::array::from_fn(|g| teeth[g][entry]), j));
+                (entry, j) = (entry - 1, j + per);
             }
             out.push(lead);
         }
@@ -413,14 +421,40 @@ fn composite_trace(frame: &FlankFrame, teeth: usize, gear: &impl Sampler) -> Vec
     let along = path_samples(pb, frame.length, per);
     let u: Vec<f64> = along.iter().map(|&a| if frame.sense > 0.0 { a } else { 1.0 - a }).collect();
     let at = gear.sample(&u);
-    let back = along.len() / per + 1;
-    let tooth = teeth_by_pitch(teeth, back, teeth + back);
-    leading(teeth, per, along.len(), |p, b, j| at[tooth[p + back - b]][j]).into_iter().map(|lead| lead / cos).collect()
+    leading(teeth, per, along.len(), [teeth], |[k], j| at[k][j]).into_iter().map(|lead| lead / cos).collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `leading` against every tooth tried at every sample, in whole samples (exact): tooth m
+    /// entered at sample m per and is in the path at travel 0 to reach - 1, for paths shorter
+    /// than a pitch, of one, and of one and a half and two pitches, gears of one to seven teeth,
+    /// and a pair of gears whose teeth are told apart.
+    #[test]
+    fn leading_takes_every_tooth_in_the_path_and_no_other() {
+        let value = |teeth: [usize; 2], j: usize| ((teeth[0] * 31 + teeth[1] * 7 + j * 13) % 97) as f64 - 40.0;
+        for per in [1, 4, 8] {
+            for reach in [per / 2, per, per + 1, 3 * per / 2, 2 * per, 2 * per + 1] {
+                for counts in [[1, 1], [2, 3], [5, 7], [7, 2]] {
+                    let pitches = counts[0] * counts[1] * 2;
+                    let got = leading(pitches, per, reach, counts, value);
+                    for (i, &lead) in got.iter().enumerate() {
+                        // Teeth entered up to sample i, back as far as the path reaches (and
+                        // from before the first pitch: the mesh was running).
+                        let want = (-(reach as i64)..=i as i64 / per as i64)
+                            .filter_map(|m| {
+                                let j = i as i64 - m * per as i64;
+                                (0..reach as i64).contains(&j).then(|| value(counts.map(|z| m.rem_euclid(z as i64) as usize), j as usize))
+                            })
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        assert_eq!(lead, want, "per {per}, reach {reach}, teeth {counts:?}, sample {i}");
+                    }
+                }
+            }
+        }
+    }
 
     /// The block scheme gives each window's range as a pass over the window does, bit for bit,
     /// wrapping round the end, for windows shorter than, as long as and longer than the trace.

@@ -124,7 +124,8 @@ pub fn spline_interval(points: usize, u: f64) -> (usize, f64) {
     (i as usize, x - i as f64)
 }
 
-/// One interval of the spline as a cubic in the fraction f of the interval: y0 + (y1 - y0) f - f (1 - f) ((2 - f) m0 + (1 + f) m1) / 6 multiplied out. Found once per
+/// One interval of the spline as a cubic in the fraction f of the interval:
+/// y0 + (y1 - y0) f - f (1 - f) ((2 - f) m0 + (1 + f) m1) / 6 multiplied out. Found once per
 /// interval where a tooth is sampled at many u (since 0.7.0; before, that product at each u).
 #[derive(Clone, Copy, Debug)]
 pub struct SplinePiece([f64; 4]);
@@ -279,7 +280,17 @@ impl ProfileDeviations {
         if !self.enabled {
             return 0.0;
         }
-        self.pinion_tables[j].eval(u_pinion) + self.gear_tables[k].eval(u_gear)
+        self.pair_sum(self.pinion_tables[j].eval(u_pinion), self.gear_tables[k].eval(u_gear))
+    }
+
+    /// A pair's error from its two flanks' table values: their sum, zero with the deviations off.
+    #[inline(always)]
+    fn pair_sum(&self, pinion: f64, gear: f64) -> f64 {
+        if self.enabled {
+            pinion + gear
+        } else {
+            0.0
+        }
     }
 
     pub fn enabled(&self) -> bool {
@@ -323,21 +334,19 @@ impl ProfileDeviations {
     /// action, sampled `per_pitch` times a base pitch: at each mesh travel the pair in the path
     /// with the most material leads (the tables the mesh uses).
     pub fn unloaded_transmission_error(&self, geo: &Geometry, per_pitch: usize) -> Vec<f64> {
+        if per_pitch == 0 {
+            return vec![];
+        }
         let (zp, zg) = (self.pinion_tables.len(), self.gear_tables.len());
         let hunt = zp / gcd(zp as i64, zg as i64) as usize * zg;
+        // Every tooth's table at every travel, once: the pair at a travel is pinion tooth j at
+        // along and gear tooth k at 1 - along (`pair_error`'s arguments).
         let along = inspection::path_samples(geo.base_pitch, geo.length, per_pitch);
-        // Every tooth's table at every travel, once: the pinion's at along, the gear's at 1 - along.
-        let at = |tables: &[UniformTable], gear: bool| -> Vec<Vec<f64>> {
-            tables
-                .iter()
-                .map(|t| along.iter().map(|&a| if self.enabled { t.eval(if gear { 1.0 - a } else { a }) } else { 0.0 }).collect())
-                .collect()
+        let at = |tables: &[UniformTable], u: fn(f64) -> f64| -> Vec<Vec<f64>> {
+            tables.iter().map(|t| along.iter().map(|&a| t.eval(u(a))).collect()).collect()
         };
-        let (p, g) = (at(&self.pinion_tables, false), at(&self.gear_tables, true));
-        let back = along.len() / per_pitch + 1;
-        let (jp, kg) = (inspection::teeth_by_pitch(zp, back, hunt + back), inspection::teeth_by_pitch(zg, back, hunt + back));
-        // pair_error's sum (zero with the deviations off, as there).
-        inspection::leading(hunt, per_pitch, along.len(), |m, b, j| p[jp[m + back - b]][j] + g[kg[m + back - b]][j])
+        let (p, g) = (at(&self.pinion_tables, |a| a), at(&self.gear_tables, |a| 1.0 - a));
+        inspection::leading(hunt, per_pitch, along.len(), [zp, zg], |[j, k], a| self.pair_sum(p[j][a], g[k][a]))
     }
 
     /// The pair's kinematic error at the mesh's scale, m: the standard deviation over the hunting
@@ -387,5 +396,30 @@ fn tables(flanks: &GearFlanks, n: usize) -> Vec<UniformTable> {
                 None => UniformTable::from_fn(0.0, 1.0, n, |u| g.deviation(k, u)),
             })
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The spline's piece multiplied out is the product form it came from, to rounding, at every
+    /// fraction, with and without curvature; and it passes through both interval ends.
+    #[test]
+    fn a_spline_piece_is_the_product_form() {
+        let values = [0.3, -1.2, 0.7, 2.1, -0.4];
+        let curvature = natural_spline_curvature(&values);
+        for i in 0..values.len() - 1 {
+            let (y0, y1, m0, m1) = (values[i], values[i + 1], curvature[i], curvature[i + 1]);
+            let (piece, line) = (SplinePiece::of(&values, &curvature, i), SplinePiece::of(&values, &[], i));
+            for n in 0..=64 {
+                let f = n as f64 / 64.0;
+                let product = y0 + (y1 - y0) * f - f * (1.0 - f) * ((2.0 - f) * m0 + (1.0 + f) * m1) / 6.0;
+                assert!((piece.at(f) - product).abs() <= 1e-15 * 4.0, "interval {i}, f = {f}: {} against {product}", piece.at(f));
+                assert!((line.at(f) - (y0 + (y1 - y0) * f)).abs() <= 1e-15 * 4.0);
+            }
+            assert_eq!(piece.at(0.0), y0);
+            assert!((piece.at(1.0) - y1).abs() <= 1e-15 * 4.0, "interval {i} ends at {} against {y1}", piece.at(1.0));
+        }
     }
 }
