@@ -22,6 +22,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::gear_flanks::{FlankFrame, GearFlanks, EVALUATION_RANGE};
+use super::table;
 
 /// The header line every file carries.
 pub const HEADER: &str = "record,tooth,roll_length,value";
@@ -228,17 +229,15 @@ pub fn write_gear_file(flanks: &GearFlanks, frame: &FlankFrame, points: usize, c
     let _ = writeln!(s, "# teeth = {z}; roll lengths from the base circle, deviations along the flank normal, all in m");
     s.push_str(HEADER);
     s.push('\n');
-    let dx = 1.0 / (points - 1) as f64;
     for k in 0..z {
-        // The same grid as the mesh's tables (UniformTable::from_fn): 0 + dx i.
         let (profile, pitch): (Box<dyn Fn(f64) -> f64>, f64) = match flanks {
             GearFlanks::AsManufactured(g) => (Box::new(g.profile_of(k)), g.cumulative_pitch(k)),
             GearFlanks::Measured(g) => (Box::new(move |u| g.profile(k, u)), g.teeth[k].cumulative_pitch),
             // The paper's teeth sit at their ideal positions: the whole deviation is the trace.
             GearFlanks::Paper(t) => (Box::new(move |u| t[k].deviation(u)), 0.0),
         };
-        for i in 0..points {
-            let u = 0.0 + dx * i as f64;
+        // The same grid as the mesh's tables.
+        for u in table::nodes(0.0, 1.0, points) {
             let _ = writeln!(s, "profile,{k},{:?},{:?}", frame.roll_length(u), profile(u));
         }
         let _ = writeln!(s, "pitch,{k},,{pitch:?}");

@@ -17,9 +17,8 @@ impl UniformTable {
     /// The table of `values` at `nodes(x0, x1, values.len())`, spaced as `from_fn` spaces them
     /// (`from_values` can differ in the last bit of 1/dx).
     pub fn on_nodes(x0: f64, x1: f64, values: Vec<f64>) -> Self {
-        let n = values.len();
-        assert!(n >= 2 && x1 > x0);
-        let dx = (x1 - x0) / (n - 1) as f64;
+        assert!(values.len() >= 2 && x1 > x0);
+        let dx = spacing(x0, x1, values.len());
         UniformTable(UniformTableN::with_spacing(x0, 1.0 / dx, values.into_iter().map(|v| [v]).collect()))
     }
 
@@ -44,8 +43,13 @@ impl UniformTable {
 
 /// The `n >= 2` nodes of a uniform grid from `x0` to `x1` inclusive, as the tables sample them.
 pub fn nodes(x0: f64, x1: f64, n: usize) -> impl Iterator<Item = f64> {
-    let dx = (x1 - x0) / (n - 1) as f64;
+    let dx = spacing(x0, x1, n);
     (0..n).map(move |i| x0 + dx * i as f64)
+}
+
+/// The spacing of `n` nodes from `x0` to `x1` inclusive.
+fn spacing(x0: f64, x1: f64, n: usize) -> f64 {
+    (x1 - x0) / (n - 1) as f64
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n), for the stiffness integrals.
